@@ -1,0 +1,20 @@
+# sake_sim: `make sim` sets up and launches the simulator, `make test` sets up and runs every test.
+SHELL := /bin/bash
+ENV := source scripts/env.sh &&
+ARGS ?=
+
+.PHONY: setup sim test bench urdf
+setup:
+	bash scripts/setup.sh
+
+sim: setup
+	$(ENV) roslaunch sake_sim sim.launch $(ARGS)
+
+test: setup
+	$(ENV) python -m pytest test $(ARGS)
+
+bench: setup
+	$(ENV) python bench/bench_engines.py
+
+urdf: setup
+	$(ENV) python -m sake_sim.model.build_urdf

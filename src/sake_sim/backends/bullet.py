@@ -1,0 +1,225 @@
+"""Bullet backend (pybullet). The only module that imports pybullet.
+
+Bullet knowledge kept here: pybullet has no joint springs, so the springs and
+damping are added to the actuator torque every step (TORQUE_CONTROL lasts one
+step, after the default velocity motors are switched off); the proximity rays
+are cast in the sensor links' frames in one ``rayTestBatch`` and see only
+collision group 1 (objects and floor), never the gripper (group 2).
+"""
+import math
+
+import pybullet
+import pybullet_data
+from pybullet_utils import bullet_client
+
+from sake_sim.backends.base import Backend, Contact, spring_torque
+from sake_sim.gripper import params as P
+from sake_sim.model import names
+
+_OBJECTS_GROUP = 1
+_GRIPPER_GROUP = 2
+_ALL = 0xFFFF
+
+
+class BulletBackend(Backend):
+    name = "bullet"
+
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver_iterations=None):
+        super().__init__(timestep)
+        self._p = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self._solver_iterations = solver_iterations
+        self._gripper = None
+        self._objects = {}
+
+    # --- life cycle ---------------------------------------------------------
+    def load(self, scene):
+        p = self._p
+        p.resetSimulation()
+        p.setTimeStep(self.timestep)
+        p.setGravity(0, 0, P.GRAVITY)
+        if self._solver_iterations:
+            p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
+        p.setAdditionalSearchPath(pybullet_data.getDataPath())
+        self.scene = scene
+        floor = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE))
+        p.changeDynamics(floor, -1, lateralFriction=P.FLOOR_FRICTION)
+        self._floor = floor
+        g = p.loadURDF(self.urdf_path, basePosition=(0, 0, scene.mount_height), useFixedBase=True,
+                       flags=p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT)
+        self._gripper = g
+        index = {p.getJointInfo(g, j)[1].decode(): j for j in range(p.getNumJoints(g))}
+        links = {p.getJointInfo(g, j)[12].decode(): j for j in range(p.getNumJoints(g))}
+        links[names.MOUNT_LINK] = -1
+        self._links = links
+        self._link_names = {i: n for n, i in links.items()}
+        self._joints = [index[j] for j in names.FINGER_JOINTS]
+        self._lift = index[names.LIFT_JOINT]
+        self._rates = [P.BASE_SPRING_RATE if s == "base" else P.TIP_SPRING_RATE
+                       for _ in names.FINGERS for s in names.SEGMENTS]
+        for j in range(-1, p.getNumJoints(g)):
+            p.setCollisionFilterGroupMask(g, j, _GRIPPER_GROUP, _ALL)
+            p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0,
+                             linearDamping=0.0, angularDamping=0.0)
+        # Switch the default velocity motors off so TORQUE_CONTROL acts.
+        p.setJointMotorControlArray(g, self._joints, p.VELOCITY_CONTROL, forces=[0.0] * 4)
+        # Rays in each sensor link's frame: x is the ray, along the inner-face normal.
+        self._ray_from, self._ray_to, self._ray_links = [], [], []
+        for sensor, (finger, segment) in zip(names.SENSORS, [(f, s) for f in names.FINGERS
+                                                               for s in names.SEGMENTS]):
+            extent = P.BASE_LINK_EXTENT if segment == "base" else P.TIP_LINK_EXTENT
+            length = extent[0][1] - extent[0][0]
+            for frac in P.PROXIMITY_RAY_FRACTIONS:
+                # Sensor frame (URDF rpy 0 pi/2 0): x out of the face, z along the link's x.
+                offset = (frac - 0.5) * length
+                self._ray_from.append((-P.PROXIMITY_RAY_INSET, 0.0, offset))
+                self._ray_to.append((P.PROXIMITY_RANGE, 0.0, offset))
+                self._ray_links.append(links[sensor])
+        self._ray_length = P.PROXIMITY_RANGE + P.PROXIMITY_RAY_INSET
+        self._objects = {}
+        for spec in scene.objects:
+            self._objects[spec.name] = self._make_object(spec)
+        self.reset(0)
+
+    def _make_object(self, spec):
+        p = self._p
+        if spec.shape == "urdf":
+            body = p.loadURDF(spec.urdf)
+        else:
+            if spec.shape == "box":
+                half = [0.5 * s for s in spec.size]
+                col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half)
+                vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=spec.rgba)
+            elif spec.shape == "cylinder":
+                r, h = 0.5 * spec.size[0], spec.size[1]
+                col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=h)
+                vis = p.createVisualShape(p.GEOM_CYLINDER, radius=r, length=h, rgbaColor=spec.rgba)
+            elif spec.shape == "sphere":
+                r = 0.5 * spec.size[0]
+                col = p.createCollisionShape(p.GEOM_SPHERE, radius=r)
+                vis = p.createVisualShape(p.GEOM_SPHERE, radius=r, rgbaColor=spec.rgba)
+            else:
+                raise ValueError("unknown shape %r" % spec.shape)
+            body = p.createMultiBody(spec.mass, col, vis)
+        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION)
+        return body
+
+    def reset(self, seed=0):
+        p = self._p
+        for q_index in self._joints:
+            p.resetJointState(self._gripper, q_index, 0.0, 0.0)
+        p.resetJointState(self._gripper, self._lift, 0.0, 0.0)
+        self._lift_target = 0.0
+        self._apply_lift()
+        for (name, body), xyz in zip(self._objects.items(), self.scene.placements(seed)):
+            p.resetBasePositionAndOrientation(body, xyz, (0, 0, 0, 1))
+            p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
+        self._torques = [0.0] * 4
+        self._efforts = (0.0,) * 4
+        self._steps = 0
+        self._read_state()
+
+    def close(self):
+        if self._p is not None:
+            self._p.disconnect()
+            self._p = None
+
+    @property
+    def time(self):
+        return self._steps * self.timestep
+
+    def step(self):
+        p = self._p
+        if self._torques is not None:
+            q, qd = self._q, self._qd
+            total = [t + spring_torque(q[i], qd[i], self._rates[i])
+                     for i, t in enumerate(self._torques)]
+            p.setJointMotorControlArray(self._gripper, self._joints, p.TORQUE_CONTROL, forces=total)
+        p.stepSimulation()
+        self._steps += 1
+        self._read_state()
+        self.check_finite(self._q, self._qd)
+
+    def _read_state(self):
+        states = self._p.getJointStates(self._gripper, self._joints)
+        self._q = tuple(s[0] for s in states)
+        self._qd = tuple(s[1] for s in states)
+
+    # --- gripper ------------------------------------------------------------
+    def joint_positions(self):
+        return self._q
+
+    def joint_velocities(self):
+        return self._qd
+
+    def joint_efforts(self):
+        return tuple(self._torques)
+
+    def set_joint_torques(self, torques):
+        if self._torques is None:  # leaving the engine's position servo
+            self._p.setJointMotorControlArray(self._gripper, self._joints,
+                                              self._p.VELOCITY_CONTROL, forces=[0.0] * 4)
+        self._torques = list(torques)
+
+    def set_position_targets(self, positions, max_torques):
+        self._torques = None
+        self._p.setJointMotorControlArray(self._gripper, self._joints, self._p.POSITION_CONTROL,
+                                          targetPositions=list(positions), forces=list(max_torques))
+
+    def proximity_distances(self):
+        # rayTestBatch takes one parent link per call: one call per sensor link.
+        n = len(P.PROXIMITY_RAY_FRACTIONS)
+        out = []
+        for k in range(4):
+            sl = slice(k * n, (k + 1) * n)
+            hits = self._p.rayTestBatch(self._ray_from[sl], self._ray_to[sl],
+                                        parentObjectUniqueId=self._gripper,
+                                        parentLinkIndex=self._ray_links[k * n],
+                                        collisionFilterMask=_OBJECTS_GROUP)
+            best = math.inf
+            for h in hits:
+                if h[0] >= 0 and h[0] != self._gripper:
+                    best = min(best, h[2] * self._ray_length - P.PROXIMITY_RAY_INSET)
+            out.append(max(best, 0.0))
+        return tuple(out)
+
+    def contacts(self):
+        out = []
+        p = self._p
+        for name, body in self._objects.items():
+            for c in p.getContactPoints(self._gripper, body):
+                out.append(Contact(self._link_names.get(c[3], str(c[3])), name, c[6], c[7],
+                                   max(-c[8], 0.0), c[9]))
+        return out
+
+    def set_lift(self, height):
+        self._lift_target = min(max(height, P.LIFT_LOWER), P.LIFT_UPPER)
+        self._apply_lift()
+
+    def _apply_lift(self):
+        self._p.setJointMotorControl2(self._gripper, self._lift, self._p.POSITION_CONTROL,
+                                      targetPosition=self._lift_target, force=P.LIFT_FORCE,
+                                      maxVelocity=P.LIFT_SPEED)
+
+    def lift_position(self):
+        return self._p.getJointState(self._gripper, self._lift)[0]
+
+    def link_pose(self, link):
+        i = self._links[link]
+        if i < 0:
+            return self._p.getBasePositionAndOrientation(self._gripper)
+        s = self._p.getLinkState(self._gripper, i, computeForwardKinematics=True)
+        return s[4], s[5]
+
+    # --- objects ------------------------------------------------------------
+    def object_pose(self, name):
+        return self._p.getBasePositionAndOrientation(self._objects[name])
+
+    def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
+        body = self._objects[name]
+        self._p.resetBasePositionAndOrientation(body, position, orientation)
+        self._p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
+
+    # Bullet-only extras used by the picture tools.
+    @property
+    def client(self):
+        return self._p

@@ -1,0 +1,96 @@
+"""Algorithm 1 of the paper: simulated underactuation for one finger, one step.
+
+The servo's reference ``newPos`` is the finger's total closure (base + tip).
+Closing, the base follows it until the base proximity sensor fires; then the
+tip takes the rest; when the tip sensor fires too, both press. Opening, the
+tip opens first, then the base.
+
+Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
+
+1. Lines 4 and 6 write ``opening == true/false``; assignments are meant.
+2. Line 3 tests ``currentPos < newPos`` for opening. In the paper's own scale
+   (0 open, 100 closed) that would be closing; the test is only right in the
+   driver's scale (100 = open). In closure terms: opening = newPos < currentPos.
+3. Line 2 resets ``opening`` every step, so a step with newPos == currentPos
+   would fall into the closing branch half-way through an opening (and move
+   the base). We keep the last direction when the reference does not move.
+4. Line 9 tests ``posOfTip < 0`` for "tip completely opened"; with a joint
+   limit at 0 the tip never goes below 0, so we test ``posOfTip <= 0``.
+5. Line 18 sets ``posOfTip = newPos - posOfBase`` before line 19's press, so
+   the press remainder ``newPos - posOfBase - posOfTip`` of lines 21-24 would
+   always be 0 and pressing would do nothing. Meant: once the tip sensor fires
+   the tip stops following and the remaining closure is split between base
+   and tip, half each (line 23 reuses the *old* posOfBase).
+
+One addition (``BASE_RESISTANCE_LAG``): our sensors never fire on the
+gripper's own links, so the bases meeting each other in a close with no
+object would never hand over to the tips. The real mechanism hands over when
+the base "hits a resistance" (PAPER II-C), so a base that lags its target by
+more than the threshold, or sits at its joint limit, counts as stopped too.
+"""
+from sake_sim.gripper import params as P
+
+
+def _clip(x):
+    return P.JOINT_LOWER if x < P.JOINT_LOWER else P.JOINT_UPPER if x > P.JOINT_UPPER else x
+
+
+class FingerUnderactuation:
+    """Algorithm 1's state for one finger: the base and tip joint targets (rad)."""
+
+    __slots__ = ("base", "tip", "current", "opening", "base_stopped", "phase")
+
+    def __init__(self, base=0.0, tip=0.0):
+        self.reset(base, tip)
+
+    def reset(self, base, tip):
+        """Starts from the given joint angles (after a release, or at load)."""
+        self.base = _clip(base)
+        self.tip = _clip(tip)
+        self.current = self.base + self.tip  # Algorithm 1's currentPos
+        self.opening = False
+        self.base_stopped = False  # latched: the base touched something while closing
+        self.phase = "idle"
+
+    def step(self, new_pos, base_angle, base_sensor, tip_sensor):
+        """One time step. Returns the (base, tip) joint targets.
+
+        Args:
+          new_pos: the reference closure newPos, rad.
+          base_angle: the measured base joint angle, rad (for resistance).
+          base_sensor: the base link's proximity sensor fires (proxSensorBase).
+          tip_sensor: the tip link's proximity sensor fires (proxSensorTip).
+        """
+        if new_pos < self.current:  # lines 3-6, PAPER SLIPS 1-3
+            self.opening = True
+        elif new_pos > self.current:
+            self.opening = False
+        self.current = new_pos
+        if self.opening:
+            self.base_stopped = False
+            if self.tip <= P.JOINT_LOWER:  # line 9, PAPER SLIP 4
+                self.base = _clip(new_pos)  # line 11
+                self.tip = P.JOINT_LOWER  # line 13
+                self.phase = "open_base"
+            else:
+                self.tip = _clip(new_pos - self.base)  # line 15
+                self.phase = "open_tip"
+            return self.base, self.tip
+        resisted = (self.base - base_angle > P.BASE_RESISTANCE_LAG
+                    or self.base >= P.JOINT_UPPER)
+        if base_sensor or resisted:
+            self.base_stopped = True
+        if self.base_stopped:  # line 17
+            if tip_sensor:  # lines 19-24, PAPER SLIP 5
+                rest = new_pos - self.base - self.tip
+                if rest > 0.0:
+                    self.base = _clip(self.base + 0.5 * rest)
+                    self.tip = _clip(self.tip + 0.5 * rest)
+                self.phase = "press"
+            else:
+                self.tip = _clip(new_pos - self.base)  # line 18
+                self.phase = "close_tip"
+        else:
+            self.base = _clip(new_pos)  # line 26
+            self.phase = "close_base"
+        return self.base, self.tip

@@ -1,0 +1,223 @@
+"""The real EZGripper driver's semantics as a small state machine (DRV).
+
+It turns goals into a servo *setpoint* (mode, target closure, torque limit)
+and decides when a goal is finished and what its result says. It knows
+nothing of ROS or engines: the caller feeds it the time and the tendon
+closure the servo encoder would read, so a unit test can drive it with a
+fake clock.
+
+Two rule sets, one per ROS interface:
+
+* :class:`DriverRules` (interface A, the original driver): finished when two
+  readings 0.1 s apart match, or after 5 s; then the torque drops to the
+  holding torque min(13 %, effort); every goal SUCCEEDS.
+* :class:`NoeticRules` (interface B): SUCCEEDED once within 0.1 rad of the
+  goal (in its knuckle angle), ABORTED after 3 s.
+"""
+import enum
+
+from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
+
+
+class Mode(enum.Enum):
+    RELEASED = "released"  # torque off: the springs open the fingers
+    POSITION = "position"  # go to a closure, at most the torque limit
+    TORQUE = "torque"  # close until the fingers stop, pressing with the torque limit
+
+
+class Outcome(enum.Enum):
+    SUCCEEDED = "succeeded"
+    ABORTED = "aborted"
+    PREEMPTED = "preempted"
+
+
+class Setpoint:
+    """What the servo is told: mode, target closure (rad), torque limit (N m)."""
+
+    __slots__ = ("mode", "closure", "torque", "version")
+
+    def __init__(self, mode=Mode.RELEASED, closure=0.0, torque=0.0, version=0):
+        self.mode, self.closure, self.torque, self.version = mode, closure, torque, version
+
+
+class Goal:
+    """A driver command in SI: mode, target closure (rad), torque limit (N m)."""
+
+    __slots__ = ("mode", "closure", "torque")
+
+    def __init__(self, mode, closure, torque):
+        self.mode, self.closure, self.torque = mode, closure, torque
+
+    @classmethod
+    def from_percent(cls, position, max_effort):
+        """Interface A goal; clamps to 0..100, raises BadCommand on NaN/inf."""
+        position = C.clamp_percent(position, "position")
+        effort = C.clamp_percent(max_effort, "max_effort")
+        if effort == 0.0:
+            return cls(Mode.RELEASED, 0.0, 0.0)
+        if position == 0.0:
+            return cls(Mode.TORQUE, P.CLOSURE_MAX, C.effort_to_torque(effort))
+        return cls(Mode.POSITION, C.percent_to_closure(position), C.effort_to_torque(effort))
+
+    @classmethod
+    def from_noetic(cls, position, max_effort):
+        """Interface B goal (radians, effort 0..1); raises BadCommand on NaN/inf."""
+        position = C.finite(position, "position")
+        effort = C.clamp(C.finite(max_effort, "max_effort"), 0.0, 1.0)
+        if effort == 0.0:
+            return cls(Mode.RELEASED, 0.0, 0.0)
+        return cls(Mode.POSITION, C.noetic_to_closure(position), C.noetic_effort_to_torque(effort))
+
+
+class Report:
+    """A finished goal: outcome and what the simulation measured (SI)."""
+
+    __slots__ = ("outcome", "closure", "torque", "stalled", "reached_goal")
+
+    def __init__(self, outcome, closure, torque, stalled, reached_goal):
+        self.outcome, self.closure, self.torque = outcome, closure, torque
+        self.stalled, self.reached_goal = stalled, reached_goal
+
+    def __repr__(self):
+        return "Report(%s, closure=%.3f, torque=%.3f, stalled=%s, reached=%s)" % (
+            self.outcome.value, self.closure, self.torque, self.stalled, self.reached_goal)
+
+
+class DriverRules:
+    """Interface A: done when motion stops (two equal polls) or after 5 s."""
+
+    holding = True
+    timeout = P.DRIVER_MOTION_TIMEOUT
+    timeout_outcome = Outcome.SUCCEEDED
+
+    def done(self, goal, closure, previous, elapsed):
+        return previous is not None and abs(closure - previous) < P.DRIVER_STILL_TOLERANCE
+
+
+class NoeticRules:
+    """Interface B: done within 0.1 rad of the goal; ABORTED after 3 s."""
+
+    holding = False
+    timeout = P.NOETIC_TIMEOUT
+    timeout_outcome = Outcome.ABORTED
+
+    def done(self, goal, closure, previous, elapsed):
+        return abs(C.closure_to_noetic(closure) - C.closure_to_noetic(goal.closure)) \
+            < P.NOETIC_GOAL_TOLERANCE
+
+
+class _Move:
+    __slots__ = ("goal", "started", "next_poll", "previous")
+
+    def __init__(self, goal, now):
+        self.goal, self.started = goal, now
+        self.next_poll = now + P.DRIVER_POLL_PERIOD
+        self.previous = None
+
+
+class Driver:
+    """Setpoint and running goal of one gripper's servo."""
+
+    def __init__(self, rules=None):
+        self.rules = rules or DriverRules()
+        self.setpoint = Setpoint()
+        self._move = None
+        self._calibration_until = None
+        self._calibration_open = False
+
+    @property
+    def busy(self):
+        return self._move is not None
+
+    def _set(self, mode, closure, torque):
+        sp = self.setpoint
+        self.setpoint = Setpoint(mode, closure, torque, sp.version + 1)
+
+    def start(self, goal, now, closure):
+        """Starts a goal; returns the report of a goal it preempts, or None.
+
+        A release finishes at once (the real driver returns immediately).
+        """
+        preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
+        self._calibration_until = None
+        self._set(goal.mode, goal.closure, goal.torque)
+        self._move = _Move(goal, now)
+        self._move.previous = closure if isinstance(self.rules, DriverRules) else None
+        return preempted
+
+    def cancel(self, closure):
+        """Cancel holds the current position (at the goal's torque) and ends the goal."""
+        if self._move is None:
+            return None
+        goal = self._move.goal
+        if goal.mode != Mode.RELEASED:
+            self._set(Mode.POSITION, closure, goal.torque)
+        return self._finish(Outcome.PREEMPTED, closure)
+
+    def calibrate(self, now, closure):
+        """Starts calibration: close in torque mode for 4 s, then open (DRV).
+
+        Ends (preempts) a running goal. The simulated encoder has no offset to
+        find, so "recording zero" changes nothing; the motion is the real one.
+        """
+        preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
+        self._set(Mode.TORQUE, P.CLOSURE_MAX, P.JOINT_TORQUE_AT_FULL_EFFORT)
+        self._calibration_until = now + P.CALIBRATION_DURATION
+        self._calibration_open = False
+        return preempted
+
+    @property
+    def calibrating(self):
+        """True from calibrate() until the opening move that follows it has finished."""
+        return self._calibration_until is not None or self._calibration_open
+
+    def update(self, now, closure, torque=0.0):
+        """Advances to ``now``; returns a Report when the running goal finished.
+
+        Args:
+          now: time, s.
+          closure: the tendon closure the servo reads, rad.
+          torque: the torque the servo applies now (mean |joint torque|), N m.
+        """
+        if self._calibration_until is not None and now >= self._calibration_until:
+            self._calibration_until = None  # closed for 4 s: now open, as the driver does
+            self.start(Goal.from_percent(100.0, 100.0), now, closure)
+            self._calibration_open = True
+        move = self._move
+        if move is None:
+            return None
+        goal = move.goal
+        elapsed = now - move.started
+        if goal.mode == Mode.RELEASED:
+            return self._finish(Outcome.SUCCEEDED, closure, torque)
+        if isinstance(self.rules, NoeticRules):
+            if self.rules.done(goal, closure, None, elapsed):
+                return self._finish(Outcome.SUCCEEDED, closure, torque)
+        elif now >= move.next_poll:  # the real driver polls every 0.1 s
+            move.next_poll += P.DRIVER_POLL_PERIOD
+            if self.rules.done(goal, closure, move.previous, elapsed):
+                return self._finish(Outcome.SUCCEEDED, closure, torque)
+            move.previous = closure
+        if elapsed >= self.rules.timeout:
+            return self._finish(self.rules.timeout_outcome, closure, torque)
+        return None
+
+    def _finish(self, outcome, closure, torque=0.0):
+        goal = self._move.goal
+        self._move = None
+        self._calibration_open = False
+        if self.rules.holding and goal.mode != Mode.RELEASED and outcome != Outcome.PREEMPTED:
+            # DRV: after every move the servo drops to min(13 %, effort).
+            hold = min(goal.torque, P.HOLDING_EFFORT_FRACTION * P.JOINT_TORQUE_AT_FULL_EFFORT)
+            self._set(self.setpoint.mode, self.setpoint.closure, hold)
+        shortfall = goal.closure - closure
+        if goal.mode == Mode.TORQUE:
+            reached = True  # a torque-mode close's goal is to close until stopped
+            stalled = shortfall > P.REACHED_TOLERANCE
+        elif goal.mode == Mode.RELEASED:
+            reached, stalled = True, False
+        else:
+            reached = abs(shortfall) < P.REACHED_TOLERANCE
+            stalled = not reached and outcome != Outcome.PREEMPTED
+        return Report(outcome, closure, torque, stalled, reached)

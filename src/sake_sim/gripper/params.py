@@ -1,0 +1,163 @@
+"""Every number of the EZGripper model, in SI units (REP 103), with its source.
+
+This module is the single source of truth: the URDF in ``urdf/`` is generated
+from it (``python -m sake_sim.model.build_urdf``), the core and both engine
+backends import from it. Sources are abbreviated:
+
+* HW  - ``../shared/reference/ezgripper-hardware.md`` (SAKE's URDF, measured
+  mesh extents, SAKE's MuJoCo model, the servo data sheet).
+* DRV - ``../shared/reference/ezgripper-driver.md`` (the real ROS driver).
+* PAPER - Thiem et al., "Simulation of the underactuated Sake Robotics Gripper
+  in V-REP".
+* CHOSEN - a value chosen for this simulator; the comment says why.
+"""
+import math
+
+# --------------------------------------------------------------------------
+# Kinematics (HW, SAKE URDF ezgripper_dual_gen2_articulated)
+# --------------------------------------------------------------------------
+PREFIX = "left"  # HW: SAKE's standalone model uses the prefix "left".
+
+#: Joint travel of every finger joint, radians; 0 = open (flat, 180 deg), + closes. HW.
+JOINT_LOWER = 0.0
+JOINT_UPPER = 1.94
+#: Joint velocity limit, rad/s. HW (SAKE URDF).
+JOINT_VELOCITY_LIMIT = 3.67
+
+#: Knuckle (palm -> L1) origins in the palm frame, m, and rpy, rad. HW.
+KNUCKLE_XYZ = ((0.072569, 0.03, 0.0), (0.072569, -0.03, 0.0))
+KNUCKLE_RPY = ((-1.5708, 0.0, 1.57075), (1.5708, 0.0, -1.57075))
+#: L1 -> L2 joint origin in the L1 frame, m. HW.
+TIP_JOINT_XYZ = (0.052, 0.0, 0.0)
+
+# Link boxes from the measured mesh extents (HW), each (min, max) per axis in
+# the link's own frame. The inner (gripping) face of a finger link is its -z face.
+PALM_EXTENT = ((0.0, 0.0865), (-0.0408, 0.0408), (-0.0503, 0.0248))
+BASE_LINK_EXTENT = ((-0.0092, 0.0610), (-0.015, 0.015), (-0.0117, 0.0108))
+TIP_LINK_EXTENT = ((-0.0120, 0.0574), (-0.015, 0.015), (-0.0113, 0.0108))
+
+# --------------------------------------------------------------------------
+# Masses (HW). Inertias are computed from the boxes in sake_sim.model.
+# --------------------------------------------------------------------------
+PALM_MASS = 0.3  # kg, SAKE URDF
+FINGER_LINK_MASS = 0.025  # kg, SAKE URDF, each of L1 and L2
+
+# --------------------------------------------------------------------------
+# Springs and damping (HW, SAKE MuJoCo model, newest "measured" values)
+# --------------------------------------------------------------------------
+BASE_SPRING_RATE = 0.00593  # N m/rad, palm-L1 torsion spring. HW (provisional).
+TIP_SPRING_RATE = 0.00771  # N m/rad, L1-L2 torsion spring. HW (provisional).
+#: Spring rest angle: the springs hold the fingers straight open. PAPER II-C.
+SPRING_REST_ANGLE = 0.0
+#: Spring preload at the open stop, N m. HW mentions a preload but gives no
+#: number. CHOSEN: the gripper hangs palm down, and the fingers' own weight
+#: (50 g at ~55 mm from the knuckle: up to 0.027 N m) must not close them, as it
+#: does not on the real gripper; with the rates above alone a released finger
+#: sags to ~60 deg. 0.04 N m holds them flat with margin.
+SPRING_PRELOAD = 0.04
+#: Joint viscous damping, N m s/rad. CHOSEN: SAKE's MuJoCo uses 0.05, which with
+#: these weak springs would take ~10 s to open a released gripper (time constant
+#: damping/rate); 0.002 gives about a second, as the real gripper does.
+JOINT_DAMPING = 0.002
+
+# --------------------------------------------------------------------------
+# Contact (CHOSEN unless stated)
+# --------------------------------------------------------------------------
+#: Finger pad friction. SAKE's MuJoCo uses 5.0 (pads) / 3.0 (links) to make up
+#: for MuJoCo's soft contacts; rubber pads on cardboard or tin are ~1.
+FINGER_FRICTION = 1.0
+OBJECT_FRICTION = 0.8
+FLOOR_FRICTION = 0.6
+
+# --------------------------------------------------------------------------
+# Proximity sensors (PAPER II-B.2 and II-D: they fire slightly before touch)
+# --------------------------------------------------------------------------
+#: Detection range measured from the inner face, m. CHOSEN: > Bullet's ~1 mm
+#: collision margin so it fires before contact, small enough not to stop the
+#: base far from the object.
+PROXIMITY_RANGE = 0.006
+#: Sensor ray origins along each link's x axis, as fractions of the face length:
+#: a row of rays stands in for V-REP's sensor volume. CHOSEN.
+PROXIMITY_RAY_FRACTIONS = (0.2, 0.5, 0.8)
+#: Rays start this far inside the face so a touching object is still hit. CHOSEN.
+PROXIMITY_RAY_INSET = 0.001
+
+# --------------------------------------------------------------------------
+# Servo (HW: Dynamixel MX-64AR) and the driver's scales (DRV)
+# --------------------------------------------------------------------------
+SERVO_STALL_TORQUE = 6.0  # N m at 12 V. HW.
+SERVO_TICKS_PER_TURN = 4096  # HW.
+DRIVER_FULL_TRAVEL_TICKS = 2500  # ticks from closed (zero) to open. HW/DRV.
+DRIVER_TORQUE_LIMIT_FULL = 800  # torque limit register at 100 % effort. DRV.
+DRIVER_TORQUE_LIMIT_MAX = 1023  # register full scale. HW.
+#: Holding torque after every move: min(13 %, effort), as a fraction. DRV.
+HOLDING_EFFORT_FRACTION = 0.13
+
+#: The finger's total closure (base + tip, Algorithm 1's newPos) at 0 %, rad.
+#: PAPER II-D maps the command to "all possible radians of the finger": base
+#: and tip travel together. (HW quotes 1.84..1.94 rad of *base* rotation for
+#: 100 % of servo travel; with only that, a free close would stop the bases at
+#: their limit with nothing left for the tips, and the tips could never meet.)
+CLOSURE_MAX = 2.0 * JOINT_UPPER
+
+_SERVO_TRAVEL_RAD = 2.0 * math.pi * DRIVER_FULL_TRAVEL_TICKS / SERVO_TICKS_PER_TURN
+#: Torque available at each finger joint at 100 % effort, N m. Derived by
+#: virtual work: the servo's torque at the driver's 100 % limit (800/1023 of
+#: stall) over its 2500-tick stroke equals the work of four joints over their
+#: travel. ~2.3 N m; gives ~45 N at a fingertip, consistent with PAPER's 5 kg hold.
+JOINT_TORQUE_AT_FULL_EFFORT = (
+    SERVO_STALL_TORQUE * DRIVER_TORQUE_LIMIT_FULL / DRIVER_TORQUE_LIMIT_MAX
+    * _SERVO_TRAVEL_RAD / (4.0 * (JOINT_UPPER - JOINT_LOWER)))
+
+# --------------------------------------------------------------------------
+# Servo law gains, per joint (PAPER eq. 1-4 in SI: N m/rad, N m s/rad ...)
+# --------------------------------------------------------------------------
+#: CHOSEN for a tip link of ~2.3e-5 kg m^2 at a 1 ms step: natural frequency
+#: sqrt(KP/I) ~ 300 rad/s keeps the explicit law stable (KP dt^2/I < 0.1) and the
+#: gain high enough that a 1 rad blockage saturates the torque limit.
+SERVO_KP = 2.0
+SERVO_KI = 4.0  # N m/(rad s): removes the spring's steady offset. CHOSEN.
+SERVO_KD = 0.012  # N m s/rad: about critical damping for the tip link. CHOSEN.
+#: Feed-forward K_FF1 (velocity) and K_FF2 (acceleration) of eq. 2. CHOSEN:
+#: K_FF1 ~ the joint damping, K_FF2 ~ the finger's inertia about the knuckle.
+SERVO_KFF1 = JOINT_DAMPING
+SERVO_KFF2 = 1.8e-4
+#: Guard for the literal eq. 3 (divides by q_dot): |q_dot| is floored here. rad/s.
+LITERAL_VELOCITY_GUARD = 0.05
+
+# --------------------------------------------------------------------------
+# Underactuation (Algorithm 1) and driver timing
+# --------------------------------------------------------------------------
+#: A base link lagging its target by more than this is "resisted" (hit the
+#: other finger or an object the sensor missed). CHOSEN; see algorithm1.py.
+BASE_RESISTANCE_LAG = 0.25  # rad
+DRIVER_POLL_PERIOD = 0.1  # s, the driver compares servo readings this often. DRV.
+DRIVER_MOTION_TIMEOUT = 5.0  # s, it stops waiting after this. DRV.
+#: Two readings "match" within this, rad (the servo reports whole ticks:
+#: 1 tick = CLOSURE_MAX / 2500 ~ 0.8 mrad; CHOSEN a few ticks).
+DRIVER_STILL_TOLERANCE = 0.004
+#: A finished position goal "reached" it within this closure error, rad (~2.6 %). CHOSEN.
+REACHED_TOLERANCE = 0.05
+CALIBRATION_DURATION = 4.0  # s, torque-mode close during calibration. DRV.
+#: Interface B: success when |position - goal| < 0.1 rad, give up after 3 s. DRV.
+NOETIC_GOAL_TOLERANCE = 0.1
+NOETIC_TIMEOUT = 3.0
+#: Interface B's knuckle angle scale, rad: open and closed. DRV.
+NOETIC_OPEN = -1.5707
+NOETIC_CLOSED = 0.27
+
+# --------------------------------------------------------------------------
+# Simulation
+# --------------------------------------------------------------------------
+PHYSICS_TIMESTEP = 0.001  # s. CHOSEN: the servo law above needs <= 1 ms.
+GRAVITY = -9.81  # m/s^2
+#: Lift (mount) axis travel, m, and its force and speed limits. CHOSEN.
+LIFT_LOWER = -0.5
+LIFT_UPPER = 0.5
+LIFT_FORCE = 200.0  # N
+LIFT_SPEED = 0.2  # m/s
+#: Gap between the palm's front face and the top of the object the gripper is
+#: placed over (lift = 0), m. CHOSEN: close, but not touching.
+PALM_CLEARANCE = 0.005
+#: Joint speeds above this are taken as divergence, rad/s. CHOSEN (~30x the limit).
+DIVERGENCE_VELOCITY = 100.0

@@ -1,0 +1,74 @@
+"""The servo law of the paper, equations 1-4, per joint in SI units.
+
+    tau = sat_kappa( u_FF + u_FB )                                   (1)
+    u_FF = K_FF1 qd + K_FF2 qdd                                      (2)
+    u_FB = K_P e + K_I e qd + K_D e / qd,   e = q* - q               (3)
+
+Equation 3 as printed multiplies the integral gain by the velocity and
+divides the derivative term by it, which is singular at rest. Two forms:
+
+* ``"standard"`` (default): a discrete PID with the feed-forward of eq. 2 on
+  the *reference* derivatives (as Dynamixel's profile feed-forward does),
+  ``K_I`` on the integrated error with anti-windup (the integral never holds
+  more than kappa, and stops growing while the output saturates in its
+  direction), ``K_D`` on the error rate.
+* ``"literal"``: eq. 2 and 3 exactly as printed, with measured velocity and
+  acceleration; ``qd`` in the denominator is floored in magnitude at
+  ``LITERAL_VELOCITY_GUARD`` (sign kept, 0 taken as +) so the law stays finite.
+
+kappa, the PWM limit of eq. 1, is the joint torque limit set by the effort.
+"""
+from sake_sim.gripper import params as P
+
+FORMS = ("standard", "literal")
+
+
+class ServoLaw:
+    """Equations 1-4 for a set of joints (plain floats: 4 joints are faster than numpy)."""
+
+    def __init__(self, n_joints, form="standard", kp=P.SERVO_KP, ki=P.SERVO_KI,
+                 kd=P.SERVO_KD, kff1=P.SERVO_KFF1, kff2=P.SERVO_KFF2,
+                 velocity_guard=P.LITERAL_VELOCITY_GUARD):
+        if form not in FORMS:
+            raise ValueError("servo law form must be one of %s, got %r" % (FORMS, form))
+        self.form = form
+        self.kp, self.ki, self.kd, self.kff1, self.kff2 = kp, ki, kd, kff1, kff2
+        self.guard = velocity_guard
+        self.n = n_joints
+        self.reset()
+
+    def reset(self):
+        self.integral = [0.0] * self.n
+        self._last_velocity = [0.0] * self.n
+
+    def torques(self, q_ref, qd_ref, qdd_ref, q, qd, kappa, dt):
+        """Joint torques for one step.
+
+        Args:
+          q_ref, qd_ref, qdd_ref: reference position, velocity, acceleration per joint.
+          q, qd: measured position and velocity per joint.
+          kappa: torque limit (N m, >= 0), the saturation of eq. 1.
+          dt: time step, s.
+        """
+        out = [0.0] * self.n
+        for j in range(self.n):
+            e = q_ref[j] - q[j]
+            if self.form == "standard":
+                u = (self.kff1 * qd_ref[j] + self.kff2 * qdd_ref[j] + self.kp * e
+                     + self.ki * self.integral[j] + self.kd * (qd_ref[j] - qd[j]))
+                saturated = u > kappa or u < -kappa
+                # Anti-windup: integrate only while it does not push further into saturation.
+                if not (saturated and (u > 0) == (e > 0)):
+                    self.integral[j] += e * dt
+                if self.ki > 0.0:
+                    limit = kappa / self.ki
+                    self.integral[j] = max(-limit, min(limit, self.integral[j]))
+            else:
+                v = qd[j]
+                acc = (v - self._last_velocity[j]) / dt if dt > 0 else 0.0
+                self._last_velocity[j] = v
+                guarded = v if abs(v) >= self.guard else (self.guard if v >= 0.0 else -self.guard)
+                u = (self.kff1 * v + self.kff2 * acc  # eq. 2, measured derivatives
+                     + self.kp * e + self.ki * e * v + self.kd * e / guarded)  # eq. 3
+            out[j] = kappa if u > kappa else -kappa if u < -kappa else u  # eq. 1
+        return out

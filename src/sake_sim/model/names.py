@@ -1,0 +1,32 @@
+"""Names of the gripper's links, joints and sensors (SAKE's URDF naming, HW)."""
+from sake_sim.gripper.params import PREFIX
+
+#: The two fingers, in SAKE's numbering (_1 at palm +y, _2 at palm -y).
+FINGERS = ("1", "2")
+SEGMENTS = ("base", "tip")  # L1 and L2
+
+PALM_LINK = PREFIX + "_ezgripper_palm_link"
+MOUNT_LINK = PREFIX + "_ezgripper_mount"
+LIFT_JOINT = PREFIX + "_ezgripper_lift"
+
+
+def joint_of(finger, segment):
+    if segment == "base":
+        return "%s_ezgripper_knuckle_palm_L1_%s" % (PREFIX, finger)
+    return "%s_ezgripper_knuckle_L1_L2_%s" % (PREFIX, finger)
+
+
+def link_of(finger, segment):
+    return "%s_ezgripper_finger_%s_%s" % (PREFIX, "L1" if segment == "base" else "L2", finger)
+
+
+def sensor_of(finger, segment):
+    return "%s_ezgripper_prox_%s_%s" % (PREFIX, "L1" if segment == "base" else "L2", finger)
+
+
+#: The four finger joints in the order used everywhere (state vectors, JointState):
+#: base 1, tip 1, base 2, tip 2.
+FINGER_JOINTS = tuple(joint_of(f, s) for f in FINGERS for s in SEGMENTS)
+FINGER_LINKS = tuple(link_of(f, s) for f in FINGERS for s in SEGMENTS)
+SENSORS = tuple(sensor_of(f, s) for f in FINGERS for s in SEGMENTS)
+GRIPPER_LINKS = (PALM_LINK,) + FINGER_LINKS

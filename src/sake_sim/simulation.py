@@ -1,0 +1,127 @@
+"""A running simulation of one or more grippers, with a thread-safe command API.
+
+Engine-free and ROS-free: the ROS node and ``python -m sake_sim.run`` both
+drive it. Each gripper gets its own backend (its own world) over the same
+scene, so several names give several independent grippers, as on the real
+driver.
+"""
+import threading
+
+from sake_sim import backends
+from sake_sim.gripper import command as C
+from sake_sim.gripper.controller import GripperController
+from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome
+
+
+class Ticket:
+    """A goal handed to a gripper; ``done`` is set when its Report is in ``report``."""
+
+    def __init__(self, goal):
+        self.goal = goal
+        self.report = None
+        self.done = threading.Event()
+
+    def finish(self, report):
+        self.report = report
+        self.done.set()
+
+
+class SimGripper:
+    """One simulated gripper: backend + controller, guarded by a lock."""
+
+    def __init__(self, name, servo_ids, backend, interface="driver", servo_form="standard"):
+        self.name = name
+        self.servo_ids = list(servo_ids)
+        self.backend = backend
+        rules = NoeticRules() if interface == "noetic" else DriverRules()
+        self.controller = GripperController(backend, Driver(rules), servo_form=servo_form)
+        self.lock = threading.RLock()
+        self._ticket = None
+        self._calibration = None
+
+    @property
+    def driver(self):
+        return self.controller.driver
+
+    def start(self, goal):
+        """Starts a goal (from any thread); returns its Ticket."""
+        ticket = Ticket(goal)
+        with self.lock:
+            c = self.controller
+            preempted = c.driver.start(goal, self.backend.time, c.tendon)
+            self._finish(preempted)
+            self._ticket = ticket
+        return ticket
+
+    def cancel(self):
+        """Cancels the running goal: the fingers hold where they are."""
+        with self.lock:
+            self._finish(self.controller.driver.cancel(self.controller.tendon))
+
+    def calibrate(self):
+        """Starts calibration; returns an Event set when it (and the opening after it) ends."""
+        with self.lock:
+            c = self.controller
+            self._finish(c.driver.calibrate(self.backend.time, c.tendon))
+            self._calibration = threading.Event()
+            return self._calibration
+
+    def _finish(self, report):
+        if report is not None and self._ticket is not None:
+            self._ticket.finish(report)
+            self._ticket = None
+
+    def step(self):
+        with self.lock:
+            c = self.controller
+            c.step()
+            while c.reports:
+                self._finish(c.reports.pop(0))
+            if self._calibration is not None and not c.driver.calibrating:
+                self._calibration.set()
+                self._calibration = None
+
+    def abort_all(self):
+        """Ends every waiting goal (at shutdown) so no client is left hanging."""
+        with self.lock:
+            if self._ticket is not None:
+                from sake_sim.gripper.driver import Report
+                self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0,
+                                           False, False))
+                self._ticket = None
+            if self._calibration is not None:
+                self._calibration.set()
+
+    # measured quantities, SI
+    def closure(self):
+        return C.tendon_closure(self.backend.joint_positions())
+
+
+class Simulation:
+    """Grippers stepping together in lock-step simulated time."""
+
+    def __init__(self, grippers, engine="bullet", scene=None, interface="driver", gui=False,
+                 servo_form="standard", timestep=None):
+        self.grippers = {}
+        for i, (name, ids) in enumerate(grippers.items()):
+            b = backends.create(engine, gui=(gui and i == 0), timestep=timestep)
+            b.load(scene)
+            self.grippers[name] = SimGripper(name, ids, b, interface, servo_form)
+        self.timestep = next(iter(self.grippers.values())).backend.timestep
+
+    @property
+    def time(self):
+        return next(iter(self.grippers.values())).backend.time
+
+    def step(self):
+        for g in self.grippers.values():
+            g.step()
+
+    def run(self, seconds):
+        for _ in range(int(round(seconds / self.timestep))):
+            self.step()
+
+    def close(self):
+        for g in self.grippers.values():
+            g.abort_all()
+            g.backend.close()
