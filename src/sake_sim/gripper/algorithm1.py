@@ -7,6 +7,11 @@ tip opens first, then the base.
 
 Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
 
+0. ``posOfBase`` and ``posOfTip`` are *inputs* (line 1): the measured joint
+   angles. The assignments ``posOfX <-`` set the joint *targets*. Read with one
+   variable for both, line 18 would make the press remainder of lines 21-24
+   (``newPos - posOfBase - posOfTip``) always zero; read this way it is the
+   closure still missing, split half and half between base and tip.
 1. Lines 4 and 6 write ``opening == true/false``; assignments are meant.
 2. Line 3 tests ``currentPos < newPos`` for opening. In the paper's own scale
    (0 open, 100 closed) that would be closing; the test is only right in the
@@ -14,19 +19,18 @@ Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
 3. Line 2 resets ``opening`` every step, so a step with newPos == currentPos
    would fall into the closing branch half-way through an opening (and move
    the base). We keep the last direction when the reference does not move.
-4. Line 9 tests ``posOfTip < 0`` for "tip completely opened"; with a joint
-   limit at 0 the tip never goes below 0, so we test ``posOfTip <= 0``.
-5. Line 18 sets ``posOfTip = newPos - posOfBase`` before line 19's press, so
-   the press remainder ``newPos - posOfBase - posOfTip`` of lines 21-24 would
-   always be 0 and pressing would do nothing. Meant: once the tip sensor fires
-   the tip stops following and the remaining closure is split between base
-   and tip, half each (line 23 reuses the *old* posOfBase).
+4. Line 9 tests ``posOfTip < 0`` for "tip completely opened"; a measured angle
+   at the open stop is 0 give or take the contact solver, so we test
+   ``posOfTip <= TIP_OPEN_TOLERANCE``.
+5. Where a branch does not assign a joint (the base in lines 17-18), its
+   target stays as it was, as a V-REP joint keeps its last target.
 
 One addition (``BASE_RESISTANCE_LAG``): our sensors never fire on the
 gripper's own links, so the bases meeting each other in a close with no
 object would never hand over to the tips. The real mechanism hands over when
 the base "hits a resistance" (PAPER II-C), so a base that lags its target by
-more than the threshold, or sits at its joint limit, counts as stopped too.
+more than the threshold, or whose target is at the joint limit, counts as
+stopped too (latched until the next opening).
 """
 from sake_sim.gripper import params as P
 
@@ -49,15 +53,15 @@ class FingerUnderactuation:
         self.tip = _clip(tip)
         self.current = self.base + self.tip  # Algorithm 1's currentPos
         self.opening = False
-        self.base_stopped = False  # latched: the base touched something while closing
+        self.base_stopped = False  # latched: the base met something while closing
         self.phase = "idle"
 
-    def step(self, new_pos, base_angle, base_sensor, tip_sensor):
+    def step(self, new_pos, base_angle, tip_angle, base_sensor, tip_sensor):
         """One time step. Returns the (base, tip) joint targets.
 
         Args:
           new_pos: the reference closure newPos, rad.
-          base_angle: the measured base joint angle, rad (for resistance).
+          base_angle, tip_angle: measured joint angles posOfBase, posOfTip, rad.
           base_sensor: the base link's proximity sensor fires (proxSensorBase).
           tip_sensor: the tip link's proximity sensor fires (proxSensorTip).
         """
@@ -68,27 +72,32 @@ class FingerUnderactuation:
         self.current = new_pos
         if self.opening:
             self.base_stopped = False
-            if self.tip <= P.JOINT_LOWER:  # line 9, PAPER SLIP 4
+            if tip_angle <= P.TIP_OPEN_TOLERANCE:  # line 9, PAPER SLIP 4
                 self.base = _clip(new_pos)  # line 11
                 self.tip = P.JOINT_LOWER  # line 13
                 self.phase = "open_base"
             else:
-                self.tip = _clip(new_pos - self.base)  # line 15
+                self.tip = _clip(new_pos - base_angle)  # line 15
+                # The base keeps its target (SLIP 5) but an opening never drives it
+                # further closed: a target left ahead of a blocked base would snap
+                # the base shut once the tip lets go of the object.
+                self.base = min(self.base, base_angle)
                 self.phase = "open_tip"
             return self.base, self.tip
-        resisted = (self.base - base_angle > P.BASE_RESISTANCE_LAG
-                    or self.base >= P.JOINT_UPPER)
-        if base_sensor or resisted:
-            self.base_stopped = True
+        if not self.base_stopped:
+            if base_sensor:
+                self.base_stopped = True  # target stays: the sensor fired just before touch
+            elif self.base - base_angle > P.BASE_RESISTANCE_LAG or self.base >= P.JOINT_UPPER:
+                self.base_stopped = True
+                self.base = _clip(base_angle)  # resisted: stop where it is, do not push on
         if self.base_stopped:  # line 17
-            if tip_sensor:  # lines 19-24, PAPER SLIP 5
-                rest = new_pos - self.base - self.tip
-                if rest > 0.0:
-                    self.base = _clip(self.base + 0.5 * rest)
-                    self.tip = _clip(self.tip + 0.5 * rest)
+            if tip_sensor:  # lines 19-24, PAPER SLIP 0
+                rest = new_pos - base_angle - tip_angle
+                self.base = _clip(0.5 * rest + base_angle)
+                self.tip = _clip(0.5 * rest + tip_angle)
                 self.phase = "press"
             else:
-                self.tip = _clip(new_pos - self.base)  # line 18
+                self.tip = _clip(new_pos - base_angle)  # line 18
                 self.phase = "close_tip"
         else:
             self.base = _clip(new_pos)  # line 26

@@ -60,7 +60,9 @@ class GripperController:
         q = b.joint_positions()
         qd = b.joint_velocities()
         tendon = C.tendon_closure(q)
-        report = self.driver.update(t, tendon, self.mean_torque())
+        ref = self.reference
+        report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
+                                    ref.finished(t))
         if report is not None:
             self.reports.append(report)
         sp = self.driver.setpoint
@@ -86,7 +88,8 @@ class GripperController:
         fires = self.sensors_firing()
         targets, vrefs, arefs = [], [], []
         for k, finger in enumerate(self.fingers):
-            base, tip = finger.step(new_pos, q[2 * k], fires[2 * k], fires[2 * k + 1])
+            base, tip = finger.step(new_pos, q[2 * k], q[2 * k + 1], fires[2 * k],
+                                    fires[2 * k + 1])
             wb, wt = _FOLLOWS[finger.phase]
             targets += (base, tip)
             vrefs += (wb * vel, wt * vel)
@@ -102,10 +105,12 @@ class GripperController:
             return
         if not self._active:  # leaving release: start from where the springs left the fingers
             self._active = True
-            self.reference.hold(tendon, t)
             for k, finger in enumerate(self.fingers):
                 finger.reset(q[2 * k], q[2 * k + 1])
             self.servo.reset()
+        # The real servo's position is the tendon's: a new move starts from where the
+        # fingers are, not from where a blocked reference had run ahead to.
+        self.reference.hold(tendon, t)
         self.reference.retarget(sp.closure, t)
 
     def mean_torque(self):

@@ -85,14 +85,23 @@ class Report:
 
 
 class DriverRules:
-    """Interface A: done when motion stops (two equal polls) or after 5 s."""
+    """Interface A: done when motion stops (two equal polls) or after 5 s.
+
+    One deviation: the real servo moves at full speed at once, while our
+    minimum-jerk reference starts gently, so two equal readings right after a
+    command would end it before the fingers moved. Equal readings count as
+    "stopped" only when the reference has arrived, or is more than
+    REACHED_TOLERANCE ahead of the fingers (they are blocked).
+    """
 
     holding = True
     timeout = P.DRIVER_MOTION_TIMEOUT
     timeout_outcome = Outcome.SUCCEEDED
 
-    def done(self, goal, closure, previous, elapsed):
-        return previous is not None and abs(closure - previous) < P.DRIVER_STILL_TOLERANCE
+    def done(self, goal, closure, previous, reference, arrived):
+        if previous is None or abs(closure - previous) >= P.DRIVER_STILL_TOLERANCE:
+            return False
+        return arrived or abs(reference - closure) > P.REACHED_TOLERANCE
 
 
 class NoeticRules:
@@ -102,7 +111,7 @@ class NoeticRules:
     timeout = P.NOETIC_TIMEOUT
     timeout_outcome = Outcome.ABORTED
 
-    def done(self, goal, closure, previous, elapsed):
+    def done(self, goal, closure, previous, reference, arrived):
         return abs(C.closure_to_noetic(closure) - C.closure_to_noetic(goal.closure)) \
             < P.NOETIC_GOAL_TOLERANCE
 
@@ -172,14 +181,18 @@ class Driver:
         """True from calibrate() until the opening move that follows it has finished."""
         return self._calibration_until is not None or self._calibration_open
 
-    def update(self, now, closure, torque=0.0):
+    def update(self, now, closure, torque=0.0, reference=None, arrived=True):
         """Advances to ``now``; returns a Report when the running goal finished.
 
         Args:
           now: time, s.
           closure: the tendon closure the servo reads, rad.
           torque: the torque the servo applies now (mean |joint torque|), N m.
+          reference: where the servo's reference is now, rad (default: the goal).
+          arrived: the reference has reached the goal.
         """
+        if reference is None:
+            reference = self.setpoint.closure
         if self._calibration_until is not None and now >= self._calibration_until:
             self._calibration_until = None  # closed for 4 s: now open, as the driver does
             self.start(Goal.from_percent(100.0, 100.0), now, closure)
@@ -192,11 +205,11 @@ class Driver:
         if goal.mode == Mode.RELEASED:
             return self._finish(Outcome.SUCCEEDED, closure, torque)
         if isinstance(self.rules, NoeticRules):
-            if self.rules.done(goal, closure, None, elapsed):
+            if self.rules.done(goal, closure, None, reference, arrived):
                 return self._finish(Outcome.SUCCEEDED, closure, torque)
         elif now >= move.next_poll:  # the real driver polls every 0.1 s
             move.next_poll += P.DRIVER_POLL_PERIOD
-            if self.rules.done(goal, closure, move.previous, elapsed):
+            if self.rules.done(goal, closure, move.previous, reference, arrived):
                 return self._finish(Outcome.SUCCEEDED, closure, torque)
             move.previous = closure
         if elapsed >= self.rules.timeout:

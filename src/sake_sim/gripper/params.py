@@ -131,6 +131,9 @@ LITERAL_VELOCITY_GUARD = 0.05
 #: A base link lagging its target by more than this is "resisted" (hit the
 #: other finger or an object the sensor missed). CHOSEN; see algorithm1.py.
 BASE_RESISTANCE_LAG = 0.25  # rad
+#: A measured tip angle this close to its open stop counts as "completely
+#: opened" (Algorithm 1 line 9). CHOSEN: a few times the solver's jitter.
+TIP_OPEN_TOLERANCE = 0.02  # rad
 DRIVER_POLL_PERIOD = 0.1  # s, the driver compares servo readings this often. DRV.
 DRIVER_MOTION_TIMEOUT = 5.0  # s, it stops waiting after this. DRV.
 #: Two readings "match" within this, rad (the servo reports whole ticks:

@@ -1,0 +1,334 @@
+"""DART backend (dartpy). The only module that imports dartpy.
+
+DART knowledge kept here: the URDF loader's default free root joint is
+replaced by a fixed one; joint limits are only enforced when asked; springs
+and damping are native (the spring preload toward the open stop is folded
+into the rest position: -k (q - r) - p = -k (q - (r - p / k))); the default
+FCL collision detector gives poor contacts and no ray casts, so Bullet's
+collision detector is the default here, and the proximity rays use its
+``CollisionGroup.raycast`` against a group holding the objects and floor
+only; ``Contact.force`` reads 0, so contacts report no normal force.
+"""
+import math
+
+import dartpy as dart
+import numpy as np
+
+from sake_sim.backends.base import Backend, Contact
+from sake_sim.gripper import params as P
+from sake_sim.model import names
+
+COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
+#: Time constant of the velocity servos that emulate position control (lift and
+#: baseline), s. CHOSEN: fast against a 1 s move, slow against the 1 ms step.
+_SERVO_TIME_CONSTANT = 0.02
+
+
+def _detector(name):
+    if name == "bullet":
+        return dart.collision.BulletCollisionDetector()
+    if name == "dart":
+        return dart.collision.DARTCollisionDetector()
+    if name == "fcl":
+        return dart.collision.FCLCollisionDetector()
+    if name == "ode":
+        return dart.collision.OdeCollisionDetector()
+    raise ValueError("unknown DART collision detector %r; choose one of: %s"
+                     % (name, ", ".join(COLLISION_DETECTORS)))
+
+
+def _iso(position, orientation=(0.0, 0.0, 0.0, 1.0)):
+    T = dart.math.Isometry3()
+    T.set_rotation(_rot(*orientation))
+    T.set_translation(np.asarray(position, dtype=float))
+    return T
+
+
+def _rot(x, y, z, w):
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def _quat(R):
+    """Rotation matrix -> (x, y, z, w)."""
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    if tr > 0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s)
+    i = int(np.argmax([R[0, 0], R[1, 1], R[2, 2]]))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * math.sqrt(max(1.0 + R[i, i] - R[j, j] - R[k, k], 1e-12))
+    q = [0.0, 0.0, 0.0]
+    q[i] = 0.25 * s
+    q[j] = (R[j, i] + R[i, j]) / s
+    q[k] = (R[k, i] + R[i, k]) / s
+    return (q[0], q[1], q[2], (R[k, j] - R[j, k]) / s)
+
+
+class DartBackend(Backend):
+    name = "dart"
+
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, collision_detector="bullet"):
+        super().__init__(timestep)
+        if collision_detector not in COLLISION_DETECTORS:
+            _detector(collision_detector)  # raises with the list of choices
+        self.collision_detector = collision_detector
+        self._world = None
+
+    # --- life cycle ---------------------------------------------------------
+    def load(self, scene):
+        self.scene = scene
+        w = dart.simulation.World()
+        w.setTimeStep(self.timestep)
+        w.setGravity(np.array([0.0, 0.0, P.GRAVITY]))
+        detector = _detector(self.collision_detector)
+        w.getConstraintSolver().setCollisionDetector(detector)
+        self._world = w
+
+        loader = dart.utils.DartLoader()
+        opts = dart.utils.DartLoaderOptions()
+        opts.mDefaultRootJointType = dart.utils.DartLoaderRootJointType.FIXED
+        loader.setOptions(opts)
+        g = loader.parseSkeleton(self.urdf_path)
+        if g is None:
+            raise RuntimeError("DART could not load %s" % self.urdf_path)
+        g.getRootJoint().setTransformFromParentBodyNode(_iso((0.0, 0.0, scene.mount_height)))
+        g.enableSelfCollisionCheck()
+        g.disableAdjacentBodyCheck()
+        self._gripper = g
+        self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
+        dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
+        self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
+        for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
+            rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
+            j.setActuatorType(dart.dynamics.ActuatorType.FORCE)
+            j.setLimitEnforcement(True)
+            j.setSpringStiffness(0, rate)
+            j.setRestPosition(0, P.SPRING_REST_ANGLE - P.SPRING_PRELOAD / rate)
+            j.setDampingCoefficient(0, P.JOINT_DAMPING)
+            j.setForceLowerLimit(0, -1e3)
+            j.setForceUpperLimit(0, 1e3)
+        # The lift is velocity-driven (prescribed, not a force-limited servo): with the
+        # SERVO actuator, DART's LCP let the palm sink at full lift speed whenever
+        # the fingers pressed on their joint limits (seen in a hard close).
+        lift = g.getJoint(names.LIFT_JOINT)
+        lift.setActuatorType(dart.dynamics.ActuatorType.VELOCITY)
+        lift.setLimitEnforcement(True)
+        self._lift = lift
+        for bn_name in names.GRIPPER_LINKS:
+            bn = g.getBodyNode(bn_name)
+            for i in range(bn.getNumShapeNodes()):
+                sn = bn.getShapeNode(i)
+                if sn.hasDynamicsAspect():
+                    sn.getDynamicsAspect().setFrictionCoeff(P.FINGER_FRICTION)
+        w.addSkeleton(g)
+
+        self._sensor_nodes = [g.getBodyNode(s) for s in names.SENSORS]
+        self._ray_local = []  # per sensor: list of (from, to) in the sensor frame
+        for finger in names.FINGERS:
+            for segment in names.SEGMENTS:
+                extent = P.BASE_LINK_EXTENT if segment == "base" else P.TIP_LINK_EXTENT
+                length = extent[0][1] - extent[0][0]
+                rays = []
+                for frac in P.PROXIMITY_RAY_FRACTIONS:
+                    off = (frac - 0.5) * length  # sensor z runs along the link's x (URDF rpy)
+                    rays.append((np.array([-P.PROXIMITY_RAY_INSET, 0.0, off, 1.0]),
+                                 np.array([P.PROXIMITY_RANGE, 0.0, off, 1.0])))
+                self._ray_local.append(rays)
+        self._ray_length = P.PROXIMITY_RANGE + P.PROXIMITY_RAY_INSET
+
+        self._objects = {}
+        floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
+        self._sensed = detector.createCollisionGroup()
+        self._sensed.addShapeFramesOf(floor.getBodyNode(0))
+        for spec in scene.objects:
+            sk = self._make_object(spec)
+            self._objects[spec.name] = sk
+            self._sensed.addShapeFramesOf(sk.getBodyNode(0))
+        self._ray_option = dart.collision.RaycastOption()
+        self._ray_option.mSortByClosest = True
+        self._ray_result = dart.collision.RaycastResult()
+        self._body_names = {}
+        self.reset(0)
+
+    def _static_box(self, name, size, centre, friction):
+        sk = dart.dynamics.Skeleton(name)
+        _, bn = sk.createWeldJointAndBodyNodePair()
+        bn.getParentJoint().setTransformFromParentBodyNode(_iso(centre))
+        self._add_shape(bn, dart.dynamics.BoxShape(np.array(size)), friction)
+        self._world.addSkeleton(sk)
+        return sk
+
+    @staticmethod
+    def _add_shape(bn, shape, friction, rgba=None):
+        sn = bn.createShapeNode(shape)
+        va = sn.createVisualAspect()
+        if rgba is not None:
+            va.setRGBA(np.array(rgba))
+        sn.createCollisionAspect()
+        sn.createDynamicsAspect().setFrictionCoeff(friction)
+        return sn
+
+    def _make_object(self, spec):
+        if spec.shape == "urdf":
+            loader = dart.utils.DartLoader()
+            sk = loader.parseSkeleton(spec.urdf)
+            if sk is None:
+                raise ValueError("DART could not load %s" % spec.urdf)
+            sk.setName(spec.name)
+            self._world.addSkeleton(sk)
+            return sk
+        sk = dart.dynamics.Skeleton(spec.name)
+        _, bn = sk.createFreeJointAndBodyNodePair()
+        m = spec.mass
+        if spec.shape == "box":
+            x, y, z = spec.size
+            shape = dart.dynamics.BoxShape(np.array(spec.size))
+            moments = (m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12)
+        elif spec.shape == "cylinder":
+            r, h = 0.5 * spec.size[0], spec.size[1]
+            shape = dart.dynamics.CylinderShape(r, h)
+            side = m * (3 * r * r + h * h) / 12
+            moments = (side, side, 0.5 * m * r * r)
+        elif spec.shape == "sphere":
+            r = 0.5 * spec.size[0]
+            shape = dart.dynamics.SphereShape(r)
+            moments = (0.4 * m * r * r,) * 3
+        else:
+            raise ValueError("unknown shape %r" % spec.shape)
+        self._add_shape(bn, shape, P.OBJECT_FRICTION, spec.rgba)
+        inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
+        bn.setInertia(inertia)
+        self._world.addSkeleton(sk)
+        return sk
+
+    def reset(self, seed=0):
+        g = self._gripper
+        g.setPositions(np.zeros(g.getNumDofs()))
+        g.setVelocities(np.zeros(g.getNumDofs()))
+        g.resetCommands()
+        self._lift_target = 0.0
+        for (name, sk), xyz in zip(self._objects.items(), self.scene.placements(seed)):
+            self.set_object_pose(name, xyz)
+        self._world.setTime(0.0)
+        self._torques = [0.0] * 4
+        self._servo = None  # (targets, max torques) while the engine servo is in use
+        self._read_state()
+
+    def close(self):
+        self._world = None
+
+    @property
+    def time(self):
+        return self._world.getTime()
+
+    def step(self):
+        lift_q = self._lift.getPosition(0)
+        v = (self._lift_target - lift_q) / _SERVO_TIME_CONSTANT
+        self._lift.setCommand(0, max(-P.LIFT_SPEED, min(P.LIFT_SPEED, v)))
+        if self._servo is None:
+            for j, t in zip(self._finger_joints, self._torques):
+                j.setCommand(0, t)
+        else:
+            targets, _ = self._servo
+            for j, q, t in zip(self._finger_joints, self._q, targets):
+                v = (t - q) / _SERVO_TIME_CONSTANT
+                j.setCommand(0, max(-P.JOINT_VELOCITY_LIMIT, min(P.JOINT_VELOCITY_LIMIT, v)))
+        self._world.step()
+        self._read_state()
+        self.check_finite(self._q, self._qd)
+
+    def _read_state(self):
+        q = self._gripper.getPositions()
+        qd = self._gripper.getVelocities()
+        self._q = tuple(float(q[i]) for i in self._dof_index)
+        self._qd = tuple(float(qd[i]) for i in self._dof_index)
+
+    # --- gripper ------------------------------------------------------------
+    def joint_positions(self):
+        return self._q
+
+    def joint_velocities(self):
+        return self._qd
+
+    def joint_efforts(self):
+        if self._servo is not None:
+            return tuple(float(j.getForces()[0]) for j in self._finger_joints)
+        return tuple(self._torques)
+
+    def set_joint_torques(self, torques):
+        if self._servo is not None:
+            self._servo = None
+            for j in self._finger_joints:
+                j.setActuatorType(dart.dynamics.ActuatorType.FORCE)
+                j.setForceLowerLimit(0, -1e3)
+                j.setForceUpperLimit(0, 1e3)
+        self._torques = list(torques)
+
+    def set_position_targets(self, positions, max_torques):
+        if self._servo is None:
+            for j in self._finger_joints:
+                j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
+        for j, f in zip(self._finger_joints, max_torques):
+            j.setForceLowerLimit(0, -abs(f))
+            j.setForceUpperLimit(0, abs(f))
+        self._servo = (list(positions), list(max_torques))
+
+    def proximity_distances(self):
+        out = []
+        det = self._sensed
+        option, result = self._ray_option, self._ray_result
+        for node, rays in zip(self._sensor_nodes, self._ray_local):
+            M = node.getWorldTransform().matrix()
+            best = math.inf
+            for a, b in rays:
+                result.clear()
+                if det.raycast((M @ a)[:3], (M @ b)[:3], option, result) and result.hasHit():
+                    frac = result.mRayHits[0].mFraction
+                    best = min(best, frac * self._ray_length - P.PROXIMITY_RAY_INSET)
+            out.append(max(best, 0.0) if best < math.inf else best)
+        return tuple(out)
+
+    def contacts(self):
+        out = []
+        gripper_links = set(names.GRIPPER_LINKS)
+        objects = set(self._objects)
+        for c in self._world.getLastCollisionResult().getContacts():
+            b1 = c.collisionObject1.getShapeFrame().asShapeNode().getBodyNodePtr()
+            b2 = c.collisionObject2.getShapeFrame().asShapeNode().getBodyNodePtr()
+            n1, n2 = b1.getName(), b2.getName()
+            s1, s2 = b1.getSkeleton().getName(), b2.getSkeleton().getName()
+            normal = c.normal
+            if n2 in gripper_links and s1 in objects:
+                n1, n2, s1, s2 = n2, n1, s2, s1
+                normal = -normal
+            if n1 in gripper_links and s2 in objects:
+                out.append(Contact(n1, s2, tuple(c.point), tuple(normal),
+                                   float(c.penetrationDepth), None))
+        return out
+
+    def set_lift(self, height):
+        self._lift_target = min(max(height, P.LIFT_LOWER), P.LIFT_UPPER)
+
+    def lift_position(self):
+        return float(self._lift.getPosition(0))
+
+    def link_pose(self, link):
+        T = self._gripper.getBodyNode(link).getWorldTransform()
+        return tuple(T.translation()), _quat(T.rotation())
+
+    # --- objects ------------------------------------------------------------
+    def object_pose(self, name):
+        T = self._objects[name].getBodyNode(0).getWorldTransform()
+        return tuple(T.translation()), _quat(T.rotation())
+
+    def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
+        sk = self._objects[name]
+        joint = sk.getRootJoint()
+        T = _iso(position, orientation)
+        if isinstance(joint, dart.dynamics.FreeJoint):
+            sk.setPositions(dart.dynamics.FreeJoint.convertToPositions(T))
+            sk.setVelocities(np.zeros(sk.getNumDofs()))
+        else:
+            joint.setTransformFromParentBodyNode(T)
