@@ -55,15 +55,16 @@ def _quat(R):
     tr = R[0, 0] + R[1, 1] + R[2, 2]
     if tr > 0:
         s = 2.0 * math.sqrt(tr + 1.0)
-        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s)
+        return (float(R[2, 1] - R[1, 2]) / s, float(R[0, 2] - R[2, 0]) / s,
+                float(R[1, 0] - R[0, 1]) / s, 0.25 * s)
     i = int(np.argmax([R[0, 0], R[1, 1], R[2, 2]]))
     j, k = (i + 1) % 3, (i + 2) % 3
     s = 2.0 * math.sqrt(max(1.0 + R[i, i] - R[j, j] - R[k, k], 1e-12))
     q = [0.0, 0.0, 0.0]
     q[i] = 0.25 * s
-    q[j] = (R[j, i] + R[i, j]) / s
-    q[k] = (R[k, i] + R[i, k]) / s
-    return (q[0], q[1], q[2], (R[k, j] - R[j, k]) / s)
+    q[j] = float(R[j, i] + R[i, j]) / s
+    q[k] = float(R[k, i] + R[i, k]) / s
+    return (q[0], q[1], q[2], float(R[k, j] - R[j, k]) / s)
 
 
 class DartBackend(Backend):
@@ -304,7 +305,8 @@ class DartBackend(Backend):
                 n1, n2, s1, s2 = n2, n1, s2, s1
                 normal = -normal
             if n1 in gripper_links and s2 in objects:
-                out.append(Contact(n1, s2, tuple(c.point), tuple(normal),
+                out.append(Contact(n1, s2, tuple(float(x) for x in c.point),
+                                   tuple(float(x) for x in normal),
                                    float(c.penetrationDepth), None))
         return out
 
@@ -316,12 +318,12 @@ class DartBackend(Backend):
 
     def link_pose(self, link):
         T = self._gripper.getBodyNode(link).getWorldTransform()
-        return tuple(T.translation()), _quat(T.rotation())
+        return tuple(float(x) for x in T.translation()), _quat(T.rotation())
 
     # --- objects ------------------------------------------------------------
     def object_pose(self, name):
         T = self._objects[name].getBodyNode(0).getWorldTransform()
-        return tuple(T.translation()), _quat(T.rotation())
+        return tuple(float(x) for x in T.translation()), _quat(T.rotation())
 
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         sk = self._objects[name]

@@ -42,6 +42,8 @@ class GripperController:
         self.torques = (0.0,) * 4
         self.sensor_distances = (math.inf,) * 4
         self.reports = []  # finished goals' reports, newest last, for the caller to pop
+        self._sensing_every = max(1, int(round(P.PROXIMITY_PERIOD / backend.timestep)))
+        self._until_sensing = 0
         self._version = self.driver.setpoint.version
         self._active = False
 
@@ -69,7 +71,10 @@ class GripperController:
         if sp.version != self._version:
             self._version = sp.version
             self._on_new_setpoint(sp, t, q, tendon)
-        self.sensor_distances = b.proximity_distances()
+        self._until_sensing -= 1
+        if self._until_sensing <= 0:  # the sensors sample at their own rate
+            self._until_sensing = self._sensing_every
+            self.sensor_distances = b.proximity_distances()
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
             b.set_joint_torques(self.torques)

@@ -81,6 +81,10 @@ PROXIMITY_RANGE = 0.006
 PROXIMITY_RAY_FRACTIONS = (0.2, 0.5, 0.8)
 #: Rays start this far inside the face so a touching object is still hit. CHOSEN.
 PROXIMITY_RAY_INSET = 0.001
+#: Sensor sampling period, s. CHOSEN: IR proximity sensors run at ~100-250 Hz;
+#: at the fingers' top speed (~0.4 m/s at the tip) 4 ms is 1.5 mm of travel,
+#: well inside the range. Ray casts are the stack's main cost per step.
+PROXIMITY_PERIOD = 0.004
 
 # --------------------------------------------------------------------------
 # Servo (HW: Dynamixel MX-64AR) and the driver's scales (DRV)

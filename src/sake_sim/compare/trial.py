@@ -1,0 +1,178 @@
+"""One grasp trial: a pure function of (object, engine, settings, seed) -> metrics.
+
+The paper's sequence: open, close in torque mode on the object, lift 10 cm,
+hold, shake a little, open. Everything the comparison reports is measured
+here, in SI units (lengths in the metrics dict are in mm where named so).
+"""
+import math
+import time
+
+from sake_sim import backends
+from sake_sim.gripper import command as C
+from sake_sim.gripper.controller import GripperController
+from sake_sim.gripper.driver import Goal
+from sake_sim.model import names
+from sake_sim.scenes.objects import scene_for
+
+LIFT_HEIGHT = 0.10  # m, the lift of the paper's sequence (issue 4)
+HOLD_TIME = 2.0  # s
+SHAKE_AMPLITUDE = 0.01  # m, vertical
+SHAKE_FREQUENCY = 2.0  # Hz
+SHAKE_TIME = 1.0  # s
+CLOSE_TIMEOUT = 4.0  # s
+#: Held = the object rose at least this much of the lift and sits between the fingers.
+HELD_FRACTION = 0.8
+RECORD_EVERY = 10  # steps between samples of the recorded trajectory
+
+
+def rotate_inverse(q, v):
+    """Rotates vector v by the inverse of unit quaternion q = (x, y, z, w)."""
+    x, y, z, w = q
+    x, y, z = -x, -y, -z
+    # v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
+    ux = y * v[2] - z * v[1]
+    uy = z * v[0] - x * v[2]
+    uz = x * v[1] - y * v[0]
+    return (v[0] + 2 * (w * ux + y * uz - z * uy),
+            v[1] + 2 * (w * uy + z * ux - x * uz),
+            v[2] + 2 * (w * uz + x * uy - y * ux))
+
+
+def in_palm_frame(backend, point):
+    (px, py, pz), q = backend.link_pose(names.PALM_LINK)
+    return rotate_inverse(q, (point[0] - px, point[1] - py, point[2] - pz))
+
+
+def distance(a, b):
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
+
+
+class Recorder:
+    """Samples of time, joints, phases, sensors, object and palm, every RECORD_EVERY steps."""
+
+    def __init__(self):
+        self.rows = []
+
+    def sample(self, c, obj, stage):
+        b = c.backend
+        row = {"t": b.time, "stage": stage, "q": b.joint_positions(),
+               "qd": b.joint_velocities(), "phase": tuple(f.phase for f in c.fingers),
+               "sensors": c.sensors_firing(), "lift": b.lift_position()}
+        if obj:
+            row["object"] = b.object_pose(obj)[0]
+        self.rows.append(row)
+
+
+def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
+              servo_form="standard", timestep=None, position_noise=0.01, effort=100.0,
+              record=False, **engine_options):
+    """Runs one trial; returns (metrics dict, Recorder or None)."""
+    b = backends.create(engine, timestep=timestep, **engine_options)
+    b.load(scene_for(obj, position_noise=position_noise))
+    b.reset(seed)
+    c = GripperController(b, servo_form=servo_form, actuation=actuation)
+    rec = Recorder() if record else None
+    m = {"object": obj, "engine": engine, "seed": seed, "actuation": actuation,
+         "timestep": b.timestep}
+    m.update({k: v for k, v in engine_options.items()})
+    objs = [o.name for o in b.scene.objects]
+    name = objs[0] if objs else None
+    steps = [0]
+    max_pen = [0.0]
+    first_contact = [None]
+
+    def advance(seconds, stage, each=None):
+        n = int(round(seconds / b.timestep))
+        for i in range(n):
+            if each:
+                each(i)
+            c.step()
+            steps[0] += 1
+            if name is not None:
+                contacts = b.contacts()
+                for ct in contacts:
+                    max_pen[0] = max(max_pen[0], ct.penetration)
+                if contacts and first_contact[0] is None:
+                    first_contact[0] = b.object_pose(name)[0]
+            if rec and steps[0] % RECORD_EVERY == 0:
+                rec.sample(c, name, stage)
+
+    wall0 = time.perf_counter()
+    start = b.object_pose(name)[0] if name else None
+    c.driver.start(Goal.from_percent(100.0, 100.0), b.time, c.tendon)
+    advance(0.3, "open")
+    c.reports.clear()
+    t_close = b.time
+    c.driver.start(Goal.from_percent(0.0, effort), b.time, c.tendon)
+    n = 0
+    while not c.reports and b.time - t_close < CLOSE_TIMEOUT:
+        advance(0.01, "close")
+        n += 1
+    m["closing_time"] = b.time - t_close
+    report = c.reports[-1] if c.reports else None
+    m["close_stalled"] = bool(report and report.stalled)
+    m["final_closure"] = c.tendon
+    if name:
+        touched = first_contact[0] or b.object_pose(name)[0]
+        m["pushed_mm"] = 1000.0 * distance(start[:2], touched[:2])
+    advance(0.2, "settle")
+    b.set_lift(LIFT_HEIGHT)
+    advance(LIFT_HEIGHT / 0.2 + 0.3, "lift")  # LIFT_SPEED 0.2 m/s, then settle
+    rel0 = in_palm_frame(b, b.object_pose(name)[0]) if name else None
+    jitter = [0.0, 0]
+
+    def during_hold(_):
+        for v in b.joint_velocities():
+            jitter[0] += v * v
+        jitter[1] += 4
+
+    advance(HOLD_TIME, "hold", during_hold)
+    m["joints_after_hold"] = b.joint_positions()
+    m["jitter_rms"] = math.sqrt(jitter[0] / max(jitter[1], 1))
+    if name:
+        rel1 = in_palm_frame(b, b.object_pose(name)[0])
+        m["slip_hold_mm"] = 1000.0 * distance(rel0, rel1)
+
+    def shake(i):
+        t = i * b.timestep
+        b.set_lift(LIFT_HEIGHT + SHAKE_AMPLITUDE * math.sin(2 * math.pi * SHAKE_FREQUENCY * t))
+
+    advance(SHAKE_TIME, "shake", shake)
+    b.set_lift(LIFT_HEIGHT)
+    advance(0.3, "shake")
+    if name:
+        pos = b.object_pose(name)[0]
+        rel2 = in_palm_frame(b, pos)
+        m["slip_mm"] = 1000.0 * distance(rel0, rel2)
+        m["lifted_mm"] = 1000.0 * (pos[2] - start[2])
+        m["held"] = (pos[2] - start[2] >= HELD_FRACTION * LIFT_HEIGHT
+                     and abs(pos[1]) < 0.05 and abs(pos[0]) < 0.05)
+        m["max_penetration_mm"] = 1000.0 * max_pen[0]
+    c.driver.start(Goal.from_percent(100.0, 100.0), b.time, c.tendon)
+    advance(1.0, "release")
+    if name:
+        m["released"] = b.object_pose(name)[0][2] < start[2] + 0.5 * LIFT_HEIGHT
+    wall = time.perf_counter() - wall0
+    m["steps"] = steps[0]
+    m["steps_per_s"] = steps[0] / wall
+    m["real_time_factor"] = steps[0] * b.timestep / wall
+    m["open_closure"] = c.tendon
+    b.close()
+    return m, rec
+
+
+def tip_gap(backend):
+    """Distance between the two fingertip ends (tip box far face centres), m."""
+    from sake_sim.gripper import params as P
+    ends = []
+    for finger in names.FINGERS:
+        (x, y, z), q = backend.link_pose(names.link_of(finger, "tip"))
+        # rotate (tip length, 0, 0) from link to world: inverse of inverse
+        qi = (-q[0], -q[1], -q[2], q[3])
+        d = rotate_inverse(qi, (P.TIP_LINK_EXTENT[0][1], 0.0, 0.0))
+        ends.append((x + d[0], y + d[1], z + d[2]))
+    return distance(*ends)
+
+
+def closure_percent(backend):
+    return C.closure_to_percent(C.tendon_closure(backend.joint_positions()))

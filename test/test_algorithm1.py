@@ -1,0 +1,98 @@
+"""Algorithm 1, one test per branch (pure logic)."""
+import pytest
+
+from sake_sim.gripper import params as P
+from sake_sim.gripper.algorithm1 import FingerUnderactuation
+
+
+def closing_finger(base=0.0, tip=0.0):
+    f = FingerUnderactuation(base, tip)
+    f.step(f.current + 0.01, base, tip, False, False)  # establish the closing direction
+    return f
+
+
+def test_closing_without_contact_moves_the_base_only():  # line 26
+    f = closing_finger()
+    base, tip = f.step(0.5, 0.45, 0.0, False, False)
+    assert (base, tip) == (0.5, 0.0)
+    assert f.phase == "close_base"
+
+
+def test_base_sensor_hands_the_closure_to_the_tip():  # lines 17-18
+    f = closing_finger()
+    f.step(0.6, 0.58, 0.0, False, False)
+    base, tip = f.step(0.9, 0.6, 0.0, True, False)
+    assert base == 0.6  # the base keeps its target
+    assert tip == pytest.approx(0.9 - 0.6)  # newPos - posOfBase (measured)
+    assert f.phase == "close_tip"
+    # stays handed over even when the sensor flickers off
+    base, tip = f.step(1.2, 0.6, 0.3, False, False)
+    assert base == 0.6 and tip == pytest.approx(0.6)
+
+
+def test_tip_sensor_presses_with_both_joints():  # lines 19-24
+    f = closing_finger()
+    f.step(0.6, 0.6, 0.0, True, False)
+    base, tip = f.step(2.0, 0.62, 0.9, True, True)
+    rest = 2.0 - 0.62 - 0.9
+    assert base == pytest.approx(0.62 + rest / 2)
+    assert tip == pytest.approx(0.9 + rest / 2)
+    assert f.phase == "press"
+
+
+def test_resisted_base_stops_where_it_is_and_hands_over():  # addition: resistance
+    f = closing_finger()
+    f.step(0.3, 0.3, 0.0, False, False)
+    # base target 0.3 + lag: the base stuck at 0.3 while the target ran ahead
+    f.step(0.3 + P.BASE_RESISTANCE_LAG + 0.1, 0.3, 0.0, False, False)
+    base, tip = f.step(0.9, 0.3, 0.0, False, False)
+    assert f.phase == "close_tip"
+    assert base == pytest.approx(0.3)
+    assert tip == pytest.approx(0.6)
+
+
+def test_base_at_its_limit_hands_over_to_the_tip():
+    f = closing_finger()
+    f.step(P.JOINT_UPPER + 0.2, P.JOINT_UPPER, 0.0, False, False)  # target clipped at limit
+    base, tip = f.step(P.JOINT_UPPER + 0.5, P.JOINT_UPPER, 0.0, False, False)
+    assert f.phase == "close_tip"
+    assert tip == pytest.approx(0.5)
+
+
+def test_opening_opens_the_tip_first():  # lines 14-15
+    f = closing_finger()
+    f.step(0.5, 0.5, 0.0, True, False)
+    f.step(1.5, 0.5, 1.0, True, False)
+    base, tip = f.step(1.2, 0.5, 1.0, False, False)
+    assert f.opening
+    assert tip == pytest.approx(1.2 - 0.5)
+    assert base <= 0.5  # never driven further closed while the tip opens
+    assert f.phase == "open_tip"
+
+
+def test_opening_with_the_tip_open_opens_the_base():  # lines 9-13
+    f = closing_finger()
+    f.step(0.8, 0.8, 0.0, False, False)
+    base, tip = f.step(0.4, 0.8, 0.0, False, False)
+    assert (base, tip) == (0.4, 0.0)
+    assert f.phase == "open_base"
+
+
+def test_a_still_reference_keeps_the_direction():  # PAPER SLIP 3
+    f = closing_finger()
+    f.step(0.8, 0.8, 0.0, True, False)
+    f.step(1.6, 0.8, 0.8, True, False)
+    f.step(1.2, 0.8, 0.8, False, False)  # opening: tip first
+    base, tip = f.step(1.2, 0.8, 0.5, False, False)  # reference holds still
+    assert f.opening and f.phase == "open_tip"
+    assert base <= 0.8
+
+
+def test_targets_stay_within_the_joint_limits():
+    f = closing_finger()
+    base, tip = f.step(10.0, 0.0, 0.0, False, False)
+    assert base == P.JOINT_UPPER
+    f = closing_finger()
+    f.step(0.5, 0.5, 0.0, True, False)
+    base, tip = f.step(10.0, 0.5, 0.0, True, False)
+    assert tip == P.JOINT_UPPER

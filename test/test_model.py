@@ -1,0 +1,64 @@
+"""The URDF: derived from params, loads and steps in every engine."""
+import math
+import random
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from sake_sim import backends
+from sake_sim.gripper import params as P
+from sake_sim.model import build_urdf, names
+from sake_sim.scenes.objects import scene_for
+
+
+def test_committed_urdfs_are_up_to_date():
+    assert build_urdf.main(["--check"]) == 0, "run: python -m sake_sim.model.build_urdf"
+
+
+def test_joint_names_frames_and_limits_are_sakes():
+    root = ET.parse(build_urdf.GRIPPER_URDF).getroot()
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    for name in names.FINGER_JOINTS:
+        j = joints[name]
+        assert j.get("type") == "revolute"
+        lim = j.find("limit")
+        assert float(lim.get("lower")) == P.JOINT_LOWER
+        assert float(lim.get("upper")) == P.JOINT_UPPER
+        assert j.find("axis").get("xyz") == "0 1 0"
+    o = joints["left_ezgripper_knuckle_palm_L1_1"].find("origin")
+    assert o.get("xyz") == "0.072569 0.03 0" and o.get("rpy") == "-1.5708 0 1.57075"
+    assert joints["left_ezgripper_knuckle_L1_L2_2"].find("origin").get("xyz") == "0.052 0 0"
+    for sensor in names.SENSORS:  # four proximity sensor frames
+        assert sensor + "_joint" in joints
+
+
+def test_inertias_are_computed_from_the_boxes_not_placeholders():
+    root = ET.parse(build_urdf.GRIPPER_URDF).getroot()
+    link = [l for l in root.findall("link") if l.get("name") == names.link_of("1", "base")][0]
+    ixx = float(link.find("inertial/inertia").get("ixx"))
+    size, _ = build_urdf.box_of(P.BASE_LINK_EXTENT)
+    assert ixx == pytest.approx(P.FINGER_LINK_MASS * (size[1] ** 2 + size[2] ** 2) / 12, rel=1e-4)
+    assert ixx < 1e-4  # SAKE's placeholder is 0.01
+
+
+@pytest.mark.parametrize("engine", backends.ENGINES)
+def test_loads_and_steps_without_nan_or_limit_violation(engine):
+    """Menagerie-style: 4 s of noisy driver commands over the soup can."""
+    from sake_sim.gripper.controller import GripperController
+    from sake_sim.gripper.driver import Goal
+
+    b = backends.create(engine)
+    b.load(scene_for("soup_can"))
+    c = GripperController(b)
+    rng = random.Random(1)
+    worst = 0.0
+    for i in range(4000):
+        if i % 300 == 0:
+            goal = Goal.from_percent(rng.uniform(0, 100), rng.choice([0, 20, 50, 100]))
+            c.driver.start(goal, b.time, c.tendon)
+        c.step()
+        for q, v in zip(b.joint_positions(), b.joint_velocities()):
+            assert math.isfinite(q) and math.isfinite(v)
+            worst = max(worst, P.JOINT_LOWER - q, q - P.JOINT_UPPER)
+    assert worst < 0.02, "joint limit violated by %.3f rad" % worst
+    b.close()

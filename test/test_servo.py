@@ -1,0 +1,72 @@
+"""The servo law (paper eq. 1-4), both forms."""
+import math
+
+import pytest
+
+from sake_sim.gripper.servo import ServoLaw
+
+
+def law(form, **gains):
+    g = dict(kp=2.0, ki=0.0, kd=0.0, kff1=0.0, kff2=0.0)
+    g.update(gains)
+    return ServoLaw(1, form, **g)
+
+
+def test_standard_proportional_term():
+    s = law("standard")
+    assert s.torques([0.5], [0], [0], [0.25], [0], 10.0, 0.001)[0] == pytest.approx(0.5)
+
+
+def test_standard_saturates_at_kappa():  # eq. 1
+    s = law("standard")
+    assert s.torques([5.0], [0], [0], [0.0], [0], 0.3, 0.001)[0] == pytest.approx(0.3)
+    assert s.torques([-5.0], [0], [0], [0.0], [0], 0.3, 0.001)[0] == pytest.approx(-0.3)
+
+
+def test_standard_feed_forward_uses_reference_derivatives():  # eq. 2
+    s = law("standard", kp=0.0, kff1=0.1, kff2=0.01)
+    assert s.torques([0], [2.0], [3.0], [0], [0], 10.0, 0.001)[0] == pytest.approx(0.23)
+
+
+def test_standard_derivative_on_error_rate():
+    s = law("standard", kp=0.0, kd=0.5)
+    assert s.torques([0], [1.0], [0], [0], [0.2], 10.0, 0.001)[0] == pytest.approx(0.4)
+
+
+def test_standard_integral_removes_steady_error_and_does_not_wind_up():
+    s = law("standard", kp=0.0, ki=1.0)
+    for _ in range(1000):
+        s.torques([0.1], [0], [0], [0.0], [0], 10.0, 0.001)
+    assert s.integral[0] == pytest.approx(0.1, rel=1e-6)
+    # saturated: the integral is bounded by kappa / ki, and stops growing
+    s = law("standard", kp=5.0, ki=1.0)
+    for _ in range(100000):
+        s.torques([1.0], [0], [0], [0.0], [0], 0.2, 0.001)
+    assert abs(s.integral[0]) <= 0.2 / 1.0 + 1e-12
+
+
+def test_literal_form_is_equation_3_as_printed():
+    s = ServoLaw(1, "literal", kp=2.0, ki=0.5, kd=0.1, kff1=0.0, kff2=0.0, velocity_guard=0.05)
+    e, v = 0.3, 2.0
+    expected = 2.0 * e + 0.5 * e * v + 0.1 * e / v
+    assert s.torques([e], [0], [0], [0.0], [v], 100.0, 0.001)[0] == pytest.approx(expected)
+
+
+def test_literal_guard_keeps_the_law_finite_at_rest():
+    s = ServoLaw(1, "literal", kp=0.0, ki=0.0, kd=0.1, kff1=0.0, kff2=0.0, velocity_guard=0.05)
+    tau = s.torques([0.3], [0], [0], [0.0], [0.0], 100.0, 0.001)[0]
+    assert math.isfinite(tau)
+    assert tau == pytest.approx(0.1 * 0.3 / 0.05)
+    # sign kept for negative velocities
+    tau = s.torques([0.3], [0], [0], [0.0], [-0.01], 100.0, 0.001)[0]
+    assert tau == pytest.approx(-0.1 * 0.3 / 0.05)
+
+
+def test_literal_saturates_too():
+    s = ServoLaw(1, "literal", kp=100.0, ki=0.0, kd=0.0, kff1=0.0, kff2=0.0)
+    assert s.torques([1.0], [0], [0], [0.0], [0.0], 0.5, 0.001)[0] == 0.5
+
+
+def test_unknown_form_is_rejected():
+    with pytest.raises(ValueError):
+        ServoLaw(1, "fancy")
