@@ -1,25 +1,52 @@
 <launch>
-  <!-- A simulated EZGripper speaking the real ezgripper_driver's interface.
-       Defaults: headless Bullet, one gripper "main" over the YCB tomato soup can. -->
+  <!-- A simulated EZGripper speaking the real driver's ROS interface.
+       Defaults: headless Bullet, interface A (ezgripper_driver), one gripper "main"
+       over the YCB tomato soup can, paced at real time. -->
   <arg name="engine" default="bullet" doc="physics engine: bullet or dart"/>
   <arg name="object" default="soup_can" doc="soup_can, coffee_can, cracker_box, sugar_box, mustard_bottle, tennis_ball, baseball, foam_brick, wood_block, empty, or a .urdf path"/>
   <arg name="gui" default="false" doc="open pybullet's window (bullet only)"/>
+  <arg name="interface" default="driver" doc="driver (interface A, ezgripper_driver, percent) or noetic (interface B, radians)"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>
   <arg name="robot_state_publisher" default="true"/>
+  <arg name="robot_ns" default="ezgripper_single_mount" doc="interface B only"/>
+  <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift.urdf"/>
-  <node name="ezgripper" pkg="sake_sim" type="ezgripper_sim" output="screen" required="true">
+
+  <!-- interface A: node "ezgripper", action /ezgripper/<name> -->
+  <node if="$(eval arg('interface') == 'driver')" name="ezgripper" pkg="sake_sim"
+        type="ezgripper_sim" output="screen" required="true">
     <rosparam param="grippers">{main: [1]}</rosparam>
     <param name="port" value="/dev/ttyUSB0"/>
     <param name="baud" value="57600"/>
+    <param name="interface" value="driver"/>
     <param name="engine" value="$(arg engine)"/>
     <param name="object" value="$(arg object)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
   </node>
+
+  <!-- interface B: node "ezgripper_controller", action /<robot_ns>/ezgripper_controller/<action_name>.
+       Any other value of "interface" also lands here, and the node stops with the valid choices. -->
+  <node unless="$(eval arg('interface') == 'driver')" name="ezgripper_controller" pkg="sake_sim"
+        type="ezgripper_sim" output="screen" required="true">
+    <param name="interface" value="$(arg interface)"/>
+    <param name="port" value="/dev/ttyUSB0"/>
+    <param name="baudrate" value="57600"/>
+    <param name="no_of_grippers" value="1"/>
+    <param name="gripper_1/action_name" value="$(arg action_name)"/>
+    <param name="gripper_1/robot_ns" value="$(arg robot_ns)"/>
+    <rosparam param="gripper_1/servo_ids">[1]</rosparam>
+    <param name="engine" value="$(arg engine)"/>
+    <param name="object" value="$(arg object)"/>
+    <param name="gui" value="$(arg gui)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
+  </node>
+
   <node if="$(arg robot_state_publisher)" name="robot_state_publisher" pkg="robot_state_publisher"
         type="robot_state_publisher"/>
 </launch>

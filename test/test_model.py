@@ -62,3 +62,24 @@ def test_loads_and_steps_without_nan_or_limit_violation(engine):
             worst = max(worst, P.JOINT_LOWER - q, q - P.JOINT_UPPER)
     assert worst < 0.02, "joint limit violated by %.3f rad" % worst
     b.close()
+
+
+def test_servo_gains_are_stable_on_the_fingers_smallest_inertia():
+    """The explicit servo law needs dt*KD/I and dt^2*KP/I well inside their bounds for
+    every eigen-inertia of a finger's mass matrix (measured here with pybullet)."""
+    import numpy as np
+    b = backends.create("bullet")
+    b.load(scene_for("empty"))
+    p = b.client
+    g = b._gripper
+    movable = [j for j in range(p.getNumJoints(g)) if p.getJointInfo(g, j)[2] != p.JOINT_FIXED]
+    idx = [movable.index(j) for j in b._joints[:2]]  # base 1, tip 1
+    worst = 0.0
+    for q in (0.0, 0.5, 1.0, 1.9):
+        M = np.array(p.calculateMassMatrix(g, [0.0] + [q] * 4))[np.ix_(idx, idx)]
+        worst = max(worst, max(np.linalg.eigvals(np.linalg.inv(M)).real))
+    assert 1.0 / worst == pytest.approx(P.FINGER_MIN_INERTIA, rel=0.05)
+    dt = P.PHYSICS_TIMESTEP
+    assert dt * P.SERVO_KD * worst < 1.0
+    assert dt * dt * P.SERVO_KP * worst < 0.5
+    b.close()

@@ -38,11 +38,15 @@ def test_standard_integral_removes_steady_error_and_does_not_wind_up():
     for _ in range(1000):
         s.torques([0.1], [0], [0], [0.0], [0], 10.0, 0.001)
     assert s.integral[0] == pytest.approx(0.1, rel=1e-6)
-    # saturated: the integral is bounded by kappa / ki, and stops growing
-    s = law("standard", kp=5.0, ki=1.0)
+    # saturated: the integral term is bounded by min(kappa, integral_limit)
+    s = law("standard", kp=5.0, ki=1.0, integral_limit=10.0)
     for _ in range(100000):
         s.torques([1.0], [0], [0], [0.0], [0], 0.2, 0.001)
     assert abs(s.integral[0]) <= 0.2 / 1.0 + 1e-12
+    s = law("standard", kp=0.0, ki=2.0, integral_limit=0.05)
+    for _ in range(100000):
+        s.torques([1.0], [0], [0], [0.0], [0], 5.0, 0.001)
+    assert 2.0 * s.integral[0] == pytest.approx(0.05)
 
 
 def test_literal_form_is_equation_3_as_printed():

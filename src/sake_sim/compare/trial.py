@@ -9,6 +9,7 @@ import time
 
 from sake_sim import backends
 from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
@@ -115,9 +116,8 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     if name:
         touched = first_contact[0] or b.object_pose(name)[0]
         m["pushed_mm"] = 1000.0 * distance(start[:2], touched[:2])
-    advance(0.2, "settle")
-    b.set_lift(LIFT_HEIGHT)
-    advance(LIFT_HEIGHT / 0.2 + 0.3, "lift")  # LIFT_SPEED 0.2 m/s, then settle
+    c.lift_to(LIFT_HEIGHT)
+    advance(1.875 * LIFT_HEIGHT / P.LIFT_SPEED + 0.3, "lift")  # min-jerk at LIFT_SPEED, settle
     rel0 = in_palm_frame(b, b.object_pose(name)[0]) if name else None
     jitter = [0.0, 0]
 
@@ -163,7 +163,6 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
 
 def tip_gap(backend):
     """Distance between the two fingertip ends (tip box far face centres), m."""
-    from sake_sim.gripper import params as P
     ends = []
     for finger in names.FINGERS:
         (x, y, z), q = backend.link_pose(names.link_of(finger, "tip"))

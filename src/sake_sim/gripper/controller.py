@@ -38,6 +38,10 @@ class GripperController:
         self.servo = ServoLaw(4, servo_form)
         self.fingers = (FingerUnderactuation(), FingerUnderactuation())
         self.reference = MinimumJerk()
+        # The mount moves on a minimum-jerk path too: an arm does not jump to full
+        # speed, and a step change of the lift's speed shook the object loose.
+        self.lift_reference = MinimumJerk()
+        self._lifting = False
         self.targets = (0.0,) * 4
         self.torques = (0.0,) * 4
         self.sensor_distances = (math.inf,) * 4
@@ -75,6 +79,9 @@ class GripperController:
         if self._until_sensing <= 0:  # the sensors sample at their own rate
             self._until_sensing = self._sensing_every
             self.sensor_distances = b.proximity_distances()
+        if self._lifting:
+            b.set_lift(self.lift_reference.sample(t)[0])
+            self._lifting = not self.lift_reference.finished(t - b.timestep)
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
             b.set_joint_torques(self.torques)
@@ -117,6 +124,15 @@ class GripperController:
         # fingers are, not from where a blocked reference had run ahead to.
         self.reference.hold(tendon, t)
         self.reference.retarget(sp.closure, t)
+
+    def lift_to(self, height):
+        """Moves the mount to ``height`` (m) on a minimum-jerk path at the lift's speed."""
+        t = self.backend.time
+        if not self._lifting:
+            self.lift_reference.hold(self.backend.lift_position(), t)
+        self.lift_reference.retarget(min(max(height, P.LIFT_LOWER), P.LIFT_UPPER), t,
+                                     max_speed=P.LIFT_SPEED)
+        self._lifting = True
 
     def mean_torque(self):
         return sum(abs(x) for x in self.torques) / 4.0

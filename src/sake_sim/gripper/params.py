@@ -116,12 +116,22 @@ JOINT_TORQUE_AT_FULL_EFFORT = (
 # --------------------------------------------------------------------------
 # Servo law gains, per joint (PAPER eq. 1-4 in SI: N m/rad, N m s/rad ...)
 # --------------------------------------------------------------------------
-#: CHOSEN for a tip link of ~2.3e-5 kg m^2 at a 1 ms step: natural frequency
-#: sqrt(KP/I) ~ 300 rad/s keeps the explicit law stable (KP dt^2/I < 0.1) and the
-#: gain high enough that a 1 rad blockage saturates the torque limit.
+#: Smallest effective inertia of one finger (base + tip), kg m^2: the smallest
+#: eigenvalue of its 2x2 joint-space mass matrix at q = 0 (pybullet
+#: calculateMassMatrix on the URDF; base and tip counter-rotating about the
+#: tip's centre of mass). The explicit servo law below must be stable on it.
+FINGER_MIN_INERTIA = 7.3e-6
+#: Gains, CHOSEN against FINGER_MIN_INERTIA at a 1 ms step (explicit law):
+#: dt KD / I_min = 0.55 (< 2 for stability; 0.012 gave 1.6 and Bullet's base
+#: and tip went into a counter-rotating oscillation), dt^2 KP / I_min = 0.27;
+#: KP high enough that a 1 rad blockage gives about the full-effort torque.
 SERVO_KP = 2.0
+SERVO_KD = 0.004  # N m s/rad
 SERVO_KI = 4.0  # N m/(rad s): removes the spring's steady offset. CHOSEN.
-SERVO_KD = 0.012  # N m s/rad: about critical damping for the tip link. CHOSEN.
+#: The integral term never supplies more than this, N m. CHOSEN: about twice the
+#: steady load it is there for (spring preload + rate + the finger's weight,
+#: ~0.05 N m); a looser clamp (kappa) let it keep closing fingers after a cancel.
+SERVO_INTEGRAL_LIMIT = 0.1
 #: Feed-forward K_FF1 (velocity) and K_FF2 (acceleration) of eq. 2. CHOSEN:
 #: K_FF1 ~ the joint damping, K_FF2 ~ the finger's inertia about the knuckle.
 SERVO_KFF1 = JOINT_DAMPING

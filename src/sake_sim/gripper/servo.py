@@ -9,9 +9,9 @@ divides the derivative term by it, which is singular at rest. Two forms:
 
 * ``"standard"`` (default): a discrete PID with the feed-forward of eq. 2 on
   the *reference* derivatives (as Dynamixel's profile feed-forward does),
-  ``K_I`` on the integrated error with anti-windup (the integral never holds
-  more than kappa, and stops growing while the output saturates in its
-  direction), ``K_D`` on the error rate.
+  ``K_I`` on the integrated error with anti-windup (the integral term never
+  supplies more than ``integral_limit`` nor kappa, and stops growing while the
+  output saturates in its direction), ``K_D`` on the error rate.
 * ``"literal"``: eq. 2 and 3 exactly as printed, with measured velocity and
   acceleration; ``qd`` in the denominator is floored in magnitude at
   ``LITERAL_VELOCITY_GUARD`` (sign kept, 0 taken as +) so the law stays finite.
@@ -28,12 +28,13 @@ class ServoLaw:
 
     def __init__(self, n_joints, form="standard", kp=P.SERVO_KP, ki=P.SERVO_KI,
                  kd=P.SERVO_KD, kff1=P.SERVO_KFF1, kff2=P.SERVO_KFF2,
-                 velocity_guard=P.LITERAL_VELOCITY_GUARD):
+                 velocity_guard=P.LITERAL_VELOCITY_GUARD, integral_limit=P.SERVO_INTEGRAL_LIMIT):
         if form not in FORMS:
             raise ValueError("servo law form must be one of %s, got %r" % (FORMS, form))
         self.form = form
         self.kp, self.ki, self.kd, self.kff1, self.kff2 = kp, ki, kd, kff1, kff2
         self.guard = velocity_guard
+        self.integral_limit = integral_limit
         self.n = n_joints
         self.reset()
 
@@ -61,7 +62,7 @@ class ServoLaw:
                 if not (saturated and (u > 0) == (e > 0)):
                     self.integral[j] += e * dt
                 if self.ki > 0.0:
-                    limit = kappa / self.ki
+                    limit = min(kappa, self.integral_limit) / self.ki
                     self.integral[j] = max(-limit, min(limit, self.integral[j]))
             else:
                 v = qd[j]

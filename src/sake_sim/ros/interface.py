@@ -1,14 +1,19 @@
-"""Interface A's messages <-> the core's SI goals and reports (the one conversion place).
+"""ROS messages <-> the core's SI goals and reports: the one place where units convert.
 
 The real driver's result only echoes the goal; the simulator reports what it
 measured: ``position`` (driver percent, 100 = open) and ``effort`` (percent
 of the torque at 100 % effort) at the end of the move, ``stalled`` when a
 close stopped short on something, ``reached_goal`` within REACHED_TOLERANCE.
 """
-from control_msgs.msg import GripperCommandResult
+from control_msgs.msg import GripperCommandFeedback, GripperCommandResult
+from sensor_msgs.msg import JointState
 
 from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Goal
+
+#: The one joint interface B's driver publishes (DRV).
+NOETIC_JOINT = "left_ezgripper_knuckle_palm_L1_1"
 
 
 def goal_from_msg(cmd):
@@ -25,3 +30,30 @@ def result_from_report(report):
 def result_for_rejected(cmd):
     return GripperCommandResult(position=float("nan"), effort=0.0, stalled=False,
                                 reached_goal=False)
+
+
+# --- interface B (the noetic-era driver): radians, effort 0..1 ---------------------
+def noetic_goal_from_msg(cmd):
+    return Goal.from_noetic(cmd.position, cmd.max_effort)
+
+
+def noetic_result_from_report(report):
+    return GripperCommandResult(position=C.closure_to_noetic(report.closure),
+                                effort=report.torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                stalled=report.stalled, reached_goal=report.reached_goal)
+
+
+def noetic_feedback(closure, gripper):
+    return GripperCommandFeedback(position=C.closure_to_noetic(closure),
+                                  effort=gripper.controller.mean_torque()
+                                  / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                  stalled=False, reached_goal=False)
+
+
+def noetic_joint_state(closure, stamp):
+    """Interface B publishes one joint: the knuckle angle in its own radians."""
+    js = JointState()
+    js.header.stamp = stamp
+    js.name = [NOETIC_JOINT]
+    js.position = [C.closure_to_noetic(closure)]
+    return js

@@ -8,10 +8,14 @@ Per gripper ``<name>`` of ``~grippers`` (default ``{main: [1]}``):
 
 plus what ROS users expect of a simulator: ``/clock`` (sim time),
 ``joint_states`` at 100 Hz, ``robot_description``, the four proximity
-sensors as sensor_msgs/Range on ``/ezgripper/<name>/proximity/<frame>``, and
-``/ezgripper/<name>/lift`` (std_msgs/Float64, m) to move the mount.
+sensors as sensor_msgs/Range on ``<base>/proximity/<frame>``,
+``<base>/lift`` (std_msgs/Float64, m) to move the mount and the objects'
+poses on ``<base>/objects/<object>`` (geometry_msgs/PoseStamped, frame
+``world``), where ``<base>`` is the gripper's action name.
 
-Percent <-> SI conversion happens only in :mod:`sake_sim.ros.interface`.
+With ``~interface: noetic`` it speaks the later driver's interface B instead
+(see :class:`NoeticEndpoint`). Message <-> SI conversion happens only in
+:mod:`sake_sim.ros.interface`.
 """
 import math
 import threading
@@ -21,6 +25,7 @@ import actionlib
 import rospy
 from control_msgs.msg import GripperCommandAction
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, Range
 from std_msgs.msg import Float64
@@ -35,6 +40,9 @@ from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
 
 JOINT_STATE_RATE = 100.0  # Hz, as Gazebo's joint state plugin (DRV notes)
+NOETIC_JOINT_STATE_RATE = 50.0  # Hz, interface B's driver (DRV)
+FEEDBACK_PERIOD = 0.05  # s between interface B feedback messages. CHOSEN.
+INTERFACES = ("driver", "noetic")
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulated servo does not heat: it reports this temperature and voltage. CHOSEN.
 SERVO_TEMPERATURE = 35.0  # deg C (real driver warns at 65, errors at 70)
@@ -42,30 +50,39 @@ SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
 
 
 class GripperEndpoint:
-    """The action server, calibrate service, sensor and lift topics of one gripper."""
+    """Interface A for one gripper: action, calibrate service, sensor/lift/object topics."""
 
-    def __init__(self, node, gripper):
-        self.node = node
+    feedback = False
+
+    def __init__(self, gripper, base):
         self.gripper = gripper
-        base = "/ezgripper/" + gripper.name
+        self.base = base
         self.server = actionlib.SimpleActionServer(base, GripperCommandAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.ranges = [rospy.Publisher("%s/proximity/%s" % (base, s), Range, queue_size=10)
                        for s in names.SENSORS]
+        self.objects = {o.name: rospy.Publisher("%s/objects/%s" % (base, o.name), PoseStamped,
+                                                queue_size=10)
+                        for o in gripper.backend.scene.objects}
         rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
         self.calibrate_srv = rospy.Service(base + "/calibrate", Empty, self.on_calibrate)
 
     def start(self):
         self.server.start()
 
+    def goal_from_msg(self, cmd):
+        return interface.goal_from_msg(cmd)
+
+    def result(self, report):
+        return interface.result_from_report(report)
+
     def on_lift(self, msg):
         h = msg.data
         if not math.isfinite(h):
-            rospy.logerr("ezgripper %s: lift height must be finite, got %r; ignored",
-                         self.gripper.name, h)
+            rospy.logerr("%s: lift height must be finite, got %r; ignored", self.base, h)
             return
         with self.gripper.lock:
-            self.gripper.backend.set_lift(h)
+            self.gripper.controller.lift_to(h)
 
     def on_calibrate(self, _req):
         done = self.gripper.calibrate()
@@ -75,65 +92,116 @@ class GripperEndpoint:
         return EmptyResponse()
 
     def execute(self, goal):
-        name = self.gripper.name
         try:
-            sim_goal = interface.goal_from_msg(goal.command)
+            sim_goal = self.goal_from_msg(goal.command)
         except C.BadCommand as e:
-            rospy.logerr("ezgripper %s: rejected goal: %s", name, e)
+            rospy.logerr("%s: rejected goal: %s", self.base, e)
             self.server.set_aborted(interface.result_for_rejected(goal.command), text=str(e))
             return
         ticket = self.gripper.start(sim_goal)
+        next_feedback = 0.0
         while not ticket.done.wait(0.005):
             if self.server.is_preempt_requested():
                 if not self.server.is_new_goal_available():
                     self.gripper.cancel()  # a cancel: hold where the fingers are
                 ticket.done.wait(0.05)
-                self.server.set_preempted(interface.result_from_report(ticket.report)
-                                          if ticket.report else None, text="preempted")
+                self.server.set_preempted(self.result(ticket.report) if ticket.report else None,
+                                          text="preempted")
                 return
             if rospy.is_shutdown():
                 self.server.set_aborted(text="simulator shutting down")
                 return
+            if self.feedback and time.monotonic() >= next_feedback:
+                next_feedback = time.monotonic() + FEEDBACK_PERIOD
+                self.server.publish_feedback(interface.noetic_feedback(self.gripper.closure(),
+                                                                       self.gripper))
         report = ticket.report
-        result = interface.result_from_report(report)
+        result = self.result(report)
         if report.outcome.value == "succeeded":
             self.server.set_succeeded(result)
         elif report.outcome.value == "preempted":
             self.server.set_preempted(result)
         else:
-            self.server.set_aborted(result)
+            self.server.set_aborted(result, text="aborted (interface B: not within %.1f rad "
+                                    "of the goal after %.0f s)" % (P.NOETIC_GOAL_TOLERANCE,
+                                                                   P.NOETIC_TIMEOUT))
+
+
+class NoeticEndpoint(GripperEndpoint):
+    """Interface B (the noetic-era driver): radians, effort 0..1, feedback, 3 s rule."""
+
+    feedback = True
+
+    def goal_from_msg(self, cmd):
+        return interface.noetic_goal_from_msg(cmd)
+
+    def result(self, report):
+        return interface.noetic_result_from_report(report)
 
 
 class SimNode:
     def __init__(self):
-        grippers = rospy.get_param("~grippers", {"main": [1]})
+        self.interface = rospy.get_param("~interface", "driver")
+        if self.interface not in INTERFACES:
+            raise ValueError("unknown interface %r; valid: %s" % (self.interface,
+                                                                 ", ".join(INTERFACES)))
+        grippers, bases, self.ns = self._gripper_params()
         rospy.get_param("~port", "/dev/ttyUSB0")  # accepted and ignored, as DRV
         rospy.get_param("~baud", 57600)
+        rospy.get_param("~baudrate", 57600)
         engine = rospy.get_param("~engine", "bullet")
         obj = rospy.get_param("~object", "soup_can")
         gui = bool(rospy.get_param("~gui", False))
         self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
         self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
-        if not isinstance(grippers, dict) or not grippers:
-            raise ValueError("~grippers must be a dict name -> [servo ids], got %r" % (grippers,))
         if engine not in backends.ENGINES:
             raise ValueError("unknown engine %r; valid: %s" % (engine, ", ".join(backends.ENGINES)))
+        if not math.isfinite(self.rate) or self.rate < 0:
+            raise ValueError("~real_time_factor must be >= 0 (0 = unpaced), got %r" % self.rate)
         scene = objects.scene_for(obj)
-        self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui)
+        rules = "noetic" if self.interface == "noetic" else "driver"
+        self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
-            with open(self.sim.grippers[next(iter(grippers))].backend.urdf_path) as f:
+            with open(next(iter(self.sim.grippers.values())).backend.urdf_path) as f:
                 rospy.set_param("robot_description", f.read())
         self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
-        self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
-        self.endpoints = [GripperEndpoint(self, g) for g in self.sim.grippers.values()]
+        kind = NoeticEndpoint if self.interface == "noetic" else GripperEndpoint
+        self.endpoints = [kind(g, bases[g.name]) for g in self.sim.grippers.values()]
+        if self.interface == "noetic":
+            self.joint_pubs = {ep.gripper.name: rospy.Publisher(
+                "/%s/joint_states" % self.ns[ep.gripper.name], JointState, queue_size=10)
+                for ep in self.endpoints}
+        else:
+            self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
         self.several = len(self.endpoints) > 1
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
-        rospy.loginfo("sake_sim: %d gripper(s) %s on %s over %s", len(grippers), list(grippers),
-                      engine, obj)
+        rospy.loginfo("sake_sim: %d gripper(s) %s on %s over %s, interface %s",
+                      len(grippers), list(grippers), engine, obj, self.interface)
+
+    def _gripper_params(self):
+        """Gripper names -> servo ids, action names, namespaces, per interface."""
+        if self.interface == "driver":
+            grippers = rospy.get_param("~grippers", {"main": [1]})
+            if not isinstance(grippers, dict) or not grippers:
+                raise ValueError("~grippers must be a dict name -> [servo ids], got %r"
+                                 % (grippers,))
+            return grippers, {n: "/ezgripper/" + n for n in grippers}, {}
+        count = int(rospy.get_param("~no_of_grippers", 1))
+        grippers, bases, ns = {}, {}, {}
+        for i in range(1, count + 1):
+            key = "~gripper_%d/" % i
+            action = rospy.get_param(key + "action_name", "gripper_cmd")
+            robot_ns = rospy.get_param(key + "robot_ns", "ezgripper_single_mount")
+            name = "%s/%s" % (robot_ns, action)
+            grippers[name] = rospy.get_param(key + "servo_ids", [1])
+            bases[name] = "/%s/ezgripper_controller/%s" % (robot_ns, action)
+            ns[name] = robot_ns
+        return grippers, bases, ns
 
     def run(self):
+        rospy.on_shutdown(self.shutdown)
         self.thread.start()
         if self.calibrate_on_start:  # like the real node: calibrate and open, then advertise
             for ep in self.endpoints:
@@ -143,24 +211,32 @@ class SimNode:
         for ep in self.endpoints:
             ep.start()
         rospy.loginfo("sake_sim: ready")
-        rospy.on_shutdown(self.shutdown)
         rospy.spin()
 
     def shutdown(self):
+        """Stops the physics thread and ends every waiting goal, so no client hangs."""
         self._stop.set()
         self.thread.join(timeout=2.0)
         self.sim.close()
 
     def loop(self):
         dt = self.sim.timestep
-        js_every = max(1, int(round(1.0 / (JOINT_STATE_RATE * dt))))
+        rate = NOETIC_JOINT_STATE_RATE if self.interface == "noetic" else JOINT_STATE_RATE
+        js_every = max(1, int(round(1.0 / (rate * dt))))
         diag_every = max(1, int(round(DIAGNOSTICS_PERIOD / dt)))
         wall0 = time.monotonic()
         sim0 = self.sim.time
         behind_warned = 0.0
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
-            self.sim.step()
+            try:
+                self.sim.step()
+            except Exception as e:  # PhysicsError or an engine fault: say so, end goals, stop
+                rospy.logfatal("sake_sim: simulation stopped: %s", e)
+                for g in self.sim.grippers.values():
+                    g.abort_all()
+                rospy.signal_shutdown("simulation failed: %s" % e)
+                return
             n += 1
             stamp = rospy.Time.from_sec(self.sim.time)
             self.clock.publish(Clock(clock=stamp))
@@ -187,18 +263,31 @@ class SimNode:
                 q, qd, tau = b.joint_positions(), b.joint_velocities(), b.joint_efforts()
                 lift = b.lift_position()
                 dist = g.controller.sensor_distances
-            prefix = g.name + "/" if self.several else ""
-            msg.name += [prefix + n for n in names.FINGER_JOINTS] + [prefix + names.LIFT_JOINT]
-            msg.position += list(q) + [lift]
-            msg.velocity += list(qd) + [0.0]
-            msg.effort += list(tau) + [0.0]
+                poses = {name: b.object_pose(name) for name in ep.objects}
             for pub, frame, d in zip(ep.ranges, names.SENSORS, dist):
                 r = Range(radiation_type=Range.INFRARED, field_of_view=0.0,
                           min_range=0.0, max_range=P.PROXIMITY_RANGE,
                           range=d if d <= P.PROXIMITY_RANGE else math.inf)
                 r.header.stamp, r.header.frame_id = stamp, frame
                 pub.publish(r)
-        self.joints.publish(msg)
+            for name, (xyz, quat) in poses.items():
+                ps = PoseStamped()
+                ps.header.stamp, ps.header.frame_id = stamp, "world"
+                (ps.pose.position.x, ps.pose.position.y, ps.pose.position.z) = xyz
+                (ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z,
+                 ps.pose.orientation.w) = quat
+                ep.objects[name].publish(ps)
+            if self.interface == "noetic":
+                one = interface.noetic_joint_state(C.tendon_closure(q), stamp)
+                self.joint_pubs[g.name].publish(one)
+                continue
+            prefix = g.name + "/" if self.several else ""
+            msg.name += [prefix + n for n in names.FINGER_JOINTS] + [prefix + names.LIFT_JOINT]
+            msg.position += list(q) + [lift]
+            msg.velocity += list(qd) + [0.0]
+            msg.effort += list(tau) + [0.0]
+        if self.interface != "noetic":
+            self.joints.publish(msg)
 
     def publish_diagnostics(self, stamp):
         arr = DiagnosticArray()
@@ -214,7 +303,7 @@ class SimNode:
 
 
 def main():
-    rospy.init_node("ezgripper")
+    rospy.init_node("ezgripper")  # a launch file's name= overrides (interface B: ezgripper_controller)
     try:
         node = SimNode()
     except ValueError as e:

@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Interface A contract against the running simulator (no object in the scene)."""
+import math
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from control_msgs.msg import GripperCommand, GripperCommandAction, GripperCommandGoal
+from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Range
+from std_srvs.srv import Empty
+
+from rostest_helpers import FINGER_JOINTS, JointWatcher
+
+ACTION = "/ezgripper/main"
+
+
+def goal(position, effort):
+    return GripperCommandGoal(command=GripperCommand(position=position, max_effort=effort))
+
+
+class DriverContract(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("driver_contract")
+        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
+        assert cls.client.wait_for_server(rospy.Duration(60)), "no action server " + ACTION
+        rospy.wait_for_service(ACTION + "/calibrate", timeout=60)
+        cls.joints = JointWatcher()
+        cls.joints.wait()
+
+    def send(self, position, effort, timeout=20.0):
+        self.client.send_goal(goal(position, effort))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), "no result")
+        return self.client.get_state(), self.client.get_result()
+
+    def test_01_names_and_topics(self):
+        self.assertTrue(rospy.get_param("/use_sim_time"))
+        self.assertIn("<robot", rospy.get_param("/robot_description"))
+        c1 = rospy.wait_for_message("/clock", Clock, timeout=10).clock
+        rospy.sleep(0.2)
+        c2 = rospy.wait_for_message("/clock", Clock, timeout=10).clock
+        self.assertGreater(c2, c1)
+        diag = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=10)
+        st = diag.status[0]
+        self.assertEqual(st.name, "Gripper 'main' servo 1")
+        self.assertEqual(st.hardware_id, "1")
+        self.assertEqual([kv.key for kv in st.values], ["Temperature", "Voltage"])
+        rng = rospy.wait_for_message(ACTION + "/proximity/left_ezgripper_prox_L1_1", Range,
+                                     timeout=10)
+        self.assertEqual(rng.header.frame_id, "left_ezgripper_prox_L1_1")
+
+    def test_02_joint_states_rate_and_names(self):
+        msg = self.joints.wait()
+        for j in FINGER_JOINTS:
+            self.assertIn(j, msg.name)
+        n0 = len(self.joints.stamps)
+        t0 = rospy.Time.now().to_sec()
+        rospy.sleep(1.0)
+        stamps = [s for s in self.joints.stamps[n0:] if s >= t0]
+        span = stamps[-1] - stamps[0]
+        self.assertGreaterEqual((len(stamps) - 1) / span, 95.0)  # 100 Hz of sim time
+        self.assertAlmostEqual(msg.header.stamp.to_sec(), msg.header.stamp.to_sec())
+
+    def test_03_open(self):
+        state, res = self.send(100.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertGreater(res.position, 97.0)
+        self.assertTrue(res.reached_goal)
+        self.assertLess(max(self.joints.fingers()), 0.05)
+
+    def test_04_hard_close_then_soft_close(self):
+        state, res = self.send(0.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertLess(res.position, 30.0)
+        closed = self.joints.fingers()
+        self.assertGreater(min(closed), 0.5)
+        self.send(100.0, 100.0)
+        state, res = self.send(0.0, 20.0)  # soft close
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertGreater(min(self.joints.fingers()), 0.5)
+        self.assertLessEqual(res.effort, 20.0 + 1.0)  # squeezes with at most its 20 %
+
+    def test_05_position_mode_in_free_space(self):
+        self.send(100.0, 100.0)
+        state, res = self.send(70.0, 100.0)  # the fingers meet at ~55 %: stay short of it
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertAlmostEqual(res.position, 70.0, delta=3.0)
+        self.assertTrue(res.reached_goal)
+        self.assertFalse(res.stalled)
+
+    def test_06_release_returns_at_once_and_springs_open(self):
+        self.send(0.0, 100.0)
+        state, res = self.send(0.0, 0.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertLess(res.position, 50.0)  # answered before the springs opened the fingers
+        rospy.sleep(1.5)
+        self.assertLess(max(self.joints.fingers()), 0.05)
+
+    def test_07_calibrate_service(self):
+        self.send(50.0, 100.0)
+        t0 = rospy.Time.now()
+        rospy.ServiceProxy(ACTION + "/calibrate", Empty)()
+        self.assertGreaterEqual((rospy.Time.now() - t0).to_sec(), 4.0)  # 4 s closed
+        self.assertLess(max(self.joints.fingers()), 0.05)  # then opened
+
+    def test_08_new_goal_preempts(self):
+        self.send(100.0, 100.0)
+        first = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
+        first.wait_for_server(rospy.Duration(10))
+        first.send_goal(goal(0.0, 100.0))
+        rospy.sleep(0.2)
+        state, res = self.send(100.0, 100.0)
+        first.wait_for_result(rospy.Duration(10))
+        self.assertEqual(first.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+
+    def test_09_cancel_holds_position(self):
+        self.send(100.0, 100.0)
+        self.client.send_goal(goal(0.0, 100.0))
+        rospy.sleep(0.6)
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        rospy.sleep(0.1)
+        held = self.joints.fingers()
+        rospy.sleep(0.5)
+        later = self.joints.fingers()
+        self.assertGreater(sum(held), 0.2)  # it had started closing
+        for a, b in zip(held, later):
+            self.assertAlmostEqual(a, b, delta=0.05)
+
+    def test_10_malformed_goals_get_a_terminal_state_and_the_node_keeps_serving(self):
+        for bad in ((math.nan, 50.0), (50.0, math.inf), (-math.inf, 10.0)):
+            state, _ = self.send(*bad, timeout=5.0)
+            self.assertEqual(state, GoalStatus.ABORTED)
+            self.assertIn("finite", self.client.get_goal_status_text())
+        state, _ = self.send(150.0, 300.0)  # out of range: clamped, as the real driver
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertLess(max(self.joints.fingers()), 0.05)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sake_sim", "driver_contract", DriverContract)

@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""Grasp the soup can over ROS: close in torque mode, lift, hold, open."""
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from control_msgs.msg import GripperCommand, GripperCommandAction, GripperCommandGoal
+from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Float64
+
+ACTION = "/ezgripper/main"
+
+
+class GraspSequence(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("grasp_sequence")
+        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
+        assert cls.client.wait_for_server(rospy.Duration(60))
+        cls.pose = None
+        rospy.Subscriber(ACTION + "/objects/soup_can", PoseStamped, cls._on_pose, queue_size=5)
+        cls.lift = rospy.Publisher(ACTION + "/lift", Float64, queue_size=1, latch=True)
+
+    @classmethod
+    def _on_pose(cls, msg):
+        cls.pose = msg.pose.position
+
+    def send(self, position, effort):
+        self.client.send_goal_and_wait(
+            GripperCommandGoal(command=GripperCommand(position=position, max_effort=effort)),
+            execute_timeout=rospy.Duration(20))
+        return self.client.get_state(), self.client.get_result()
+
+    def test_grasp_lift_hold_open(self):
+        while self.pose is None and not rospy.is_shutdown():
+            rospy.sleep(0.05)
+        z0 = self.pose.z
+        state, _ = self.send(100.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        state, res = self.send(0.0, 100.0)  # torque-mode close on the can
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertTrue(res.stalled)  # stopped on the object, short of closed
+        self.lift.publish(Float64(0.10))
+        rospy.sleep(1.5)
+        self.assertGreater(self.pose.z - z0, 0.08)
+        rospy.sleep(2.0)  # hold
+        self.assertGreater(self.pose.z - z0, 0.08)
+        self.assertLess(abs(self.pose.y), 0.02)  # still between the fingers
+        self.assertLess(abs(self.pose.x), 0.02)
+        state, _ = self.send(100.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        rospy.sleep(1.0)
+        self.assertLess(self.pose.z - z0, 0.02)  # released: back on the floor
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sake_sim", "grasp_sequence", GraspSequence)

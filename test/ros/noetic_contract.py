@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Interface B (noetic-era driver): names, radians, feedback, the 3 s rule."""
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from control_msgs.msg import (GripperCommand, GripperCommandAction,
+                              GripperCommandActionGoal, GripperCommandGoal)
+from std_srvs.srv import Empty
+
+from rostest_helpers import JointWatcher
+
+NS = "/ezgripper_single_mount"
+ACTION = NS + "/ezgripper_controller/gripper_cmd"
+CLOSED, OPEN = 0.27, -1.5707
+
+
+class NoeticContract(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("noetic_contract")
+        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
+        assert cls.client.wait_for_server(rospy.Duration(60))
+        rospy.wait_for_service(ACTION + "/calibrate", timeout=30)
+        cls.joints = JointWatcher(NS + "/joint_states")
+        cls.joints.wait()
+
+    def send(self, position, effort):
+        feedback = []
+        self.client.send_goal(GripperCommandGoal(command=GripperCommand(position, effort)),
+                              feedback_cb=feedback.append)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20)))
+        return self.client.get_state(), self.client.get_result(), feedback
+
+    def test_1_joint_states(self):
+        msg = self.joints.wait()
+        self.assertEqual(msg.name, ["left_ezgripper_knuckle_palm_L1_1"])
+        n0 = len(self.joints.stamps)
+        rospy.sleep(1.0)
+        stamps = self.joints.stamps[n0:]
+        rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+        self.assertAlmostEqual(rate, 50.0, delta=3.0)
+
+    def test_2_open_in_radians_with_feedback(self):
+        state, res, feedback = self.send(OPEN, 1.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertLess(abs(res.position - OPEN), 0.1)
+        self.assertLess(abs(self.joints.wait().position[0] - OPEN), 0.15)
+
+    def test_3_grasp_stopped_by_the_object_aborts_after_3_s(self):
+        self.send(OPEN, 1.0)
+        t0 = rospy.Time.now()
+        state, res, feedback = self.send(CLOSED, 1.0)
+        self.assertEqual(state, GoalStatus.ABORTED)  # the soup can stops the fingers
+        self.assertAlmostEqual((rospy.Time.now() - t0).to_sec(), 3.0, delta=0.5)
+        self.assertGreater(len(feedback), 5)  # feedback while moving
+        self.assertGreater(res.position, OPEN + 0.3)
+
+    def test_4_topic_goal_as_the_shipped_shell_scripts_do(self):
+        pub = rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal, queue_size=1,
+                              latch=True)
+        msg = GripperCommandActionGoal()
+        msg.goal.command.position, msg.goal.command.max_effort = OPEN, 0.5
+        pub.publish(msg)
+        rospy.sleep(2.0)
+        self.assertLess(abs(self.joints.wait().position[0] - OPEN), 0.15)
+        rospy.ServiceProxy(ACTION + "/calibrate", Empty)()
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sake_sim", "noetic_contract", NoeticContract)

@@ -1,0 +1,42 @@
+"""Helpers shared by the rostest nodes (clients of the simulated gripper)."""
+import math
+
+import rospy
+from sensor_msgs.msg import JointState
+
+FINGER_JOINTS = ("left_ezgripper_knuckle_palm_L1_1", "left_ezgripper_knuckle_L1_L2_1",
+                 "left_ezgripper_knuckle_palm_L1_2", "left_ezgripper_knuckle_L1_L2_2")
+
+
+class JointWatcher:
+    """Keeps the latest joint_states and counts messages, all in sim time."""
+
+    def __init__(self, topic="/joint_states"):
+        self.latest = None
+        self.stamps = []
+        self.sub = rospy.Subscriber(topic, JointState, self._cb, queue_size=100)
+
+    def _cb(self, msg):
+        self.latest = msg
+        self.stamps.append(msg.header.stamp.to_sec())
+
+    def wait(self, timeout=30.0):
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        while self.latest is None and not rospy.is_shutdown():
+            rospy.sleep(0.01)
+            if rospy.Time.now() > end:
+                raise AssertionError("no joint_states")
+        return self.latest
+
+    def fingers(self):
+        msg = self.wait()
+        idx = [msg.name.index(j) for j in FINGER_JOINTS]
+        return [msg.position[i] for i in idx]
+
+
+def sleep_sim(seconds):
+    rospy.sleep(seconds)
+
+
+def finite(x):
+    return x is not None and math.isfinite(x)

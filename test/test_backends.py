@@ -1,0 +1,201 @@
+"""One contract suite, run on every engine: what the core may rely on."""
+import math
+
+import pytest
+
+from sake_sim import backends
+from sake_sim.backends.base import PhysicsError
+from sake_sim.compare.trial import run_trial, tip_gap
+from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
+from sake_sim.gripper.controller import GripperController
+from sake_sim.gripper.driver import Goal
+from sake_sim.model import names
+from sake_sim.scenes.objects import scene_for
+
+ENGINES = backends.ENGINES
+
+
+def make(engine, obj="empty"):
+    b = backends.create(engine)
+    b.load(scene_for(obj))
+    return b, GripperController(b)
+
+
+def command(c, position, effort, seconds):
+    c.reports.clear()
+    c.driver.start(Goal.from_percent(position, effort), c.backend.time, c.tendon)
+    c.run(seconds)
+    return c.reports[-1] if c.reports else None
+
+
+@pytest.fixture(params=ENGINES)
+def engine(request):
+    return request.param
+
+
+@pytest.fixture(scope="module")
+def grasps():
+    """The paper's sequence on the soup can, recorded once per engine."""
+    return {e: run_trial("soup_can", e, seed=0, record=True) for e in ENGINES}
+
+
+def test_position_goal_reaches_its_target_within_limits(engine):
+    b, c = make(engine)
+    r = command(c, 60.0, 100.0, 2.0)
+    assert r is not None and r.reached_goal and not r.stalled
+    assert c.tendon == pytest.approx(C.percent_to_closure(60.0), abs=P.REACHED_TOLERANCE)
+    for q in b.joint_positions():
+        assert P.JOINT_LOWER - 0.01 <= q <= P.JOINT_UPPER + 0.01
+
+
+def test_springs_open_a_released_gripper(engine):
+    b, c = make(engine)
+    command(c, 0.0, 100.0, 2.0)
+    assert min(b.joint_positions()) > 0.5  # closed
+    command(c, 0.0, 0.0, 1.5)  # release: torque off
+    assert max(b.joint_positions()) < 0.05
+    assert c.torques == (0.0,) * 4
+
+
+def test_hard_close_without_object_closes_until_the_tips_meet(engine):
+    b, c = make(engine)
+    gap_open = tip_gap(b)
+    r = command(c, 0.0, 100.0, 2.5)
+    assert r is not None
+    assert c.tendon > 0.7 * P.CLOSURE_MAX
+    assert tip_gap(b) < 0.03 < gap_open  # the fingertips meet (box faces ~2 cm thick)
+
+
+def test_sensors_stay_quiet_in_free_space_and_on_the_gripper_itself(engine):
+    b, c = make(engine)
+    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    for _ in range(2500):  # through the whole close, fingers touching each other at the end
+        c.step()
+        assert all(math.isinf(d) for d in b.proximity_distances())
+
+
+def _face_point(b, sensor, depth):
+    """World point ``depth`` out of a sensor's face, on its ray."""
+    from sake_sim.compare.trial import rotate_inverse
+    (x, y, z), q = b.link_pose(sensor)
+    qi = (-q[0], -q[1], -q[2], q[3])
+    d = rotate_inverse(qi, (depth, 0.0, 0.0))
+    return (x + d[0], y + d[1], z + d[2])
+
+
+def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
+    b = backends.create(engine)
+    b.load(scene_for("foam_brick"))
+    sensor = names.SENSORS[0]  # base link of finger 1; the open finger's face looks down
+    half = 0.5 * 0.05  # the brick's half height (z), m
+    for gap, fires in ((0.003, True), (0.02, False)):
+        px, py, pz = _face_point(b, sensor, gap)
+        b.set_object_pose("foam_brick", (px, py, pz - half))
+        b.set_joint_torques((0.0,) * 4)
+        b.step()
+        d = b.proximity_distances()
+        if fires:
+            assert d[0] == pytest.approx(gap, abs=0.0015)
+            assert not b.contacts()  # fired before touch
+        else:
+            assert math.isinf(d[0])
+
+
+def test_contacts_are_reported_on_the_finger_links(grasps, engine):
+    b, c = make(engine, "soup_can")
+    command(c, 0.0, 100.0, 2.0)
+    contacts = b.contacts()
+    assert contacts
+    assert {ct.object for ct in contacts} == {"soup_can"}
+    links = {ct.link for ct in contacts}
+    assert links <= set(names.GRIPPER_LINKS)
+    for finger in names.FINGERS:
+        assert {names.link_of(finger, "base"), names.link_of(finger, "tip")} & links
+    for ct in contacts:
+        assert len(ct.point) == 3 and abs(sum(n * n for n in ct.normal) - 1) < 1e-3
+        if engine == "bullet":
+            assert ct.normal_force is not None and ct.normal_force >= 0.0
+
+
+def test_same_seed_same_trajectory(engine):
+    runs = []
+    for _ in range(2):
+        b = backends.create(engine)
+        b.load(scene_for("tennis_ball", position_noise=0.01))
+        b.reset(seed=7)
+        c = GripperController(b)
+        c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+        traj = []
+        for i in range(1500):
+            c.step()
+            if i % 100 == 0:
+                traj.append(b.joint_positions() + b.object_pose("tennis_ball")[0])
+        runs.append(traj)
+        b.close()
+    assert runs[0] == runs[1]
+
+
+def test_different_seeds_place_the_object_differently(engine):
+    b = backends.create(engine)
+    b.load(scene_for("soup_can", position_noise=0.01))
+    b.reset(seed=1)
+    p1 = b.object_pose("soup_can")[0]
+    b.reset(seed=2)
+    p2 = b.object_pose("soup_can")[0]
+    assert p1 != p2 and abs(p1[0]) <= 0.01 and abs(p2[1]) <= 0.01
+
+
+def test_no_nan_after_a_long_grasp(engine):
+    b, c = make(engine, "soup_can")
+    command(c, 0.0, 100.0, 2.0)
+    b.set_lift(0.1)
+    c.run(20.0)  # 20 s holding
+    assert all(math.isfinite(q) for q in b.joint_positions())
+    assert b.object_pose("soup_can")[0][2] > 0.12
+
+
+def test_the_papers_sequence_on_the_soup_can(grasps, engine):
+    m, rec = grasps[engine]
+    # the bases close first, stop on their sensors (or a resistance), then the tips close
+    rows = [r for r in rec.rows if r["stage"] == "close"]
+    first_tip = next(i for i, r in enumerate(rows) if "close_tip" in r["phase"])
+    assert any(r["phase"] == ("close_base", "close_base") for r in rows[:first_tip])
+    at_handover = rows[first_tip - 1]["q"]  # the last sample before the tips took over
+    assert at_handover[1] < 0.1 and at_handover[3] < 0.1  # tips still open when bases stop
+    assert at_handover[0] > 0.3 and at_handover[2] > 0.3  # the bases did close
+    final = rows[-1]["q"]
+    assert final[1] > 0.8 and final[3] > 0.8  # then the tips wrapped the can
+    # not pushed away while approaching, lifted, held with little slip, released
+    assert m["pushed_mm"] < 3.0
+    assert m["held"] and m["lifted_mm"] > 80.0
+    assert m["slip_mm"] < 10.0
+    assert m["released"]
+
+
+def test_divergence_raises_a_typed_error(engine):
+    b = backends.create(engine)
+    b.load(scene_for("empty"))
+    with pytest.raises(PhysicsError):
+        b.check_finite((0.0, math.nan, 0.0, 0.0), (0.0,) * 4)
+    with pytest.raises(PhysicsError):
+        b.check_finite((0.0,) * 4, (0.0, P.DIVERGENCE_VELOCITY * 2, 0.0, 0.0))
+
+
+def test_engine_position_servo_for_the_baseline(engine):
+    b, c = make(engine)
+    targets = (0.8, 0.4, 0.8, 0.4)
+    for _ in range(1500):
+        b.set_position_targets(targets, (1.0,) * 4)
+        b.step()
+    for q, t in zip(b.joint_positions(), targets):
+        assert q == pytest.approx(t, abs=0.05)
+
+
+def test_lift_moves_the_palm(engine):
+    b, c = make(engine)
+    z0 = b.link_pose(names.PALM_LINK)[0][2]
+    b.set_lift(0.05)
+    c.run(1.0)
+    assert b.lift_position() == pytest.approx(0.05, abs=0.002)
+    assert b.link_pose(names.PALM_LINK)[0][2] - z0 == pytest.approx(0.05, abs=0.002)

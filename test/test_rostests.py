@@ -1,0 +1,23 @@
+"""Every test/*.test, run by rostest under its own master, counted here by pytest."""
+import glob
+import os
+import subprocess
+
+import pytest
+
+from rosenv import ROOT, ros_env
+
+TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "*.test")))
+
+
+def test_there_are_rostests():
+    assert len(TESTS) >= 6
+
+
+@pytest.mark.parametrize("launch", TESTS)
+def test_rostest(launch):
+    proc = subprocess.run(["rostest", "sake_sim", launch], env=ros_env(), cwd=ROOT,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=400)
+    out = proc.stdout
+    assert proc.returncode == 0 and "RESULT: SUCCESS" in out, out[-6000:]
