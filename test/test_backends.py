@@ -77,10 +77,9 @@ def test_sensors_stay_quiet_in_free_space_and_on_the_gripper_itself(engine):
 
 def _face_point(b, sensor, depth):
     """World point ``depth`` out of a sensor's face, on its ray."""
-    from sake_sim.compare.trial import rotate_inverse
+    from sake_sim.compare.metrics import rotate
     (x, y, z), q = b.link_pose(sensor)
-    qi = (-q[0], -q[1], -q[2], q[3])
-    d = rotate_inverse(qi, (depth, 0.0, 0.0))
+    d = rotate(q, (depth, 0.0, 0.0))
     return (x + d[0], y + d[1], z + d[2])
 
 
@@ -184,6 +183,9 @@ def test_divergence_raises_a_typed_error(engine):
 
 def test_engine_position_servo_for_the_baseline(engine):
     b, c = make(engine)
+    for _ in range(100):  # torques first, resting on the open stop (DART's servo quirk)
+        b.set_joint_torques((0.0,) * 4)
+        b.step()
     targets = (0.8, 0.4, 0.8, 0.4)
     for _ in range(1500):
         b.set_position_targets(targets, (1.0,) * 4)

@@ -8,6 +8,7 @@ collision group 1 (objects and floor), never the gripper (group 2).
 """
 import math
 
+import numpy as np
 import pybullet
 import pybullet_data
 from pybullet_utils import bullet_client
@@ -223,3 +224,37 @@ class BulletBackend(Backend):
     @property
     def client(self):
         return self._p
+
+
+class PoseRenderer:
+    """Draws recorded poses of any engine's run with pybullet's software renderer.
+
+    Needs no display (ER_TINY_RENDERER in DIRECT mode). A DART run is drawn
+    from its poses the same way, so filmstrips of both engines look alike.
+    """
+
+    def __init__(self, scene, width=320, height=240):
+        self.width, self.height = width, height
+        self._backend = BulletBackend()
+        self._backend.load(scene)
+        p = self._backend.client
+        p.changeVisualShape(self._backend._floor, -1, rgbaColor=(0.85, 0.85, 0.8, 1))
+
+    def draw(self, joints, lift, objects, target=(0.0, 0.0, 0.14), distance=0.42, yaw=90.0,
+             pitch=-15.0):
+        """RGB image (height x width x 3 uint8 numpy array) of one pose."""
+        b = self._backend
+        p = b.client
+        for j, q in zip(b._joints, joints):
+            p.resetJointState(b._gripper, j, q)
+        p.resetJointState(b._gripper, b._lift, lift)
+        for name, (xyz, quat) in objects.items():
+            p.resetBasePositionAndOrientation(b._objects[name], xyz, quat)
+        view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2)
+        proj = p.computeProjectionMatrixFOV(50, self.width / self.height, 0.01, 5.0)
+        img = p.getCameraImage(self.width, self.height, view, proj,
+                               renderer=pybullet.ER_TINY_RENDERER)
+        return np.asarray(img[2], dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
+
+    def close(self):
+        self._backend.close()

@@ -141,7 +141,11 @@ class DartBackend(Backend):
 
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
-        self._sensed = detector.createCollisionGroup()
+        # Rays always go through Bullet's detector (the only one of DART's four that
+        # casts rays), whichever detector the contacts use.
+        self._ray_detector = (detector if self.collision_detector == "bullet"
+                              else dart.collision.BulletCollisionDetector())
+        self._sensed = self._ray_detector.createCollisionGroup()
         self._sensed.addShapeFramesOf(floor.getBodyNode(0))
         for spec in scene.objects:
             sk = self._make_object(spec)
@@ -265,16 +269,25 @@ class DartBackend(Backend):
                 j.setActuatorType(dart.dynamics.ActuatorType.FORCE)
                 j.setForceLowerLimit(0, -1e3)
                 j.setForceUpperLimit(0, 1e3)
+                j.setLimitEnforcement(True)
         self._torques = list(torques)
 
     def set_position_targets(self, positions, max_torques):
+        """DART's SERVO actuator, fed a velocity toward each target every step.
+
+        DART's joint constraint ignores the servo while a joint sits even a hair
+        past its limit (seen: a servo at the open stop never left it), so while
+        the servo is in use the targets, clipped to the limits, keep it inside.
+        """
         if self._servo is None:
             for j in self._finger_joints:
                 j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
+                j.setLimitEnforcement(False)
         for j, f in zip(self._finger_joints, max_torques):
             j.setForceLowerLimit(0, -abs(f))
             j.setForceUpperLimit(0, abs(f))
-        self._servo = (list(positions), list(max_torques))
+        self._servo = ([min(max(t, P.JOINT_LOWER), P.JOINT_UPPER) for t in positions],
+                       list(max_torques))
 
     def proximity_distances(self):
         out = []

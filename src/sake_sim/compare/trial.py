@@ -12,6 +12,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
+from sake_sim.compare import metrics as M
 from sake_sim.model import names
 from sake_sim.scenes.objects import scene_for
 
@@ -21,31 +22,12 @@ SHAKE_AMPLITUDE = 0.01  # m, vertical
 SHAKE_FREQUENCY = 2.0  # Hz
 SHAKE_TIME = 1.0  # s
 CLOSE_TIMEOUT = 4.0  # s
-#: Held = the object rose at least this much of the lift and sits between the fingers.
-HELD_FRACTION = 0.8
 RECORD_EVERY = 10  # steps between samples of the recorded trajectory
-
-
-def rotate_inverse(q, v):
-    """Rotates vector v by the inverse of unit quaternion q = (x, y, z, w)."""
-    x, y, z, w = q
-    x, y, z = -x, -y, -z
-    # v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
-    ux = y * v[2] - z * v[1]
-    uy = z * v[0] - x * v[2]
-    uz = x * v[1] - y * v[0]
-    return (v[0] + 2 * (w * ux + y * uz - z * uy),
-            v[1] + 2 * (w * uy + z * ux - x * uz),
-            v[2] + 2 * (w * uz + x * uy - y * ux))
+CONTACT_EVERY = 5  # steps between contact reads (penetration, first touch)
 
 
 def in_palm_frame(backend, point):
-    (px, py, pz), q = backend.link_pose(names.PALM_LINK)
-    return rotate_inverse(q, (point[0] - px, point[1] - py, point[2] - pz))
-
-
-def distance(a, b):
-    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
+    return M.in_frame(backend.link_pose(names.PALM_LINK), point)
 
 
 class Recorder:
@@ -60,7 +42,7 @@ class Recorder:
                "qd": b.joint_velocities(), "phase": tuple(f.phase for f in c.fingers),
                "sensors": c.sensors_firing(), "lift": b.lift_position()}
         if obj:
-            row["object"] = b.object_pose(obj)[0]
+            row["object"], row["object_orientation"] = b.object_pose(obj)
         self.rows.append(row)
 
 
@@ -89,7 +71,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
                 each(i)
             c.step()
             steps[0] += 1
-            if name is not None:
+            if name is not None and steps[0] % CONTACT_EVERY == 0:
                 contacts = b.contacts()
                 for ct in contacts:
                     max_pen[0] = max(max_pen[0], ct.penetration)
@@ -115,23 +97,16 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     m["final_closure"] = c.tendon
     if name:
         touched = first_contact[0] or b.object_pose(name)[0]
-        m["pushed_mm"] = 1000.0 * distance(start[:2], touched[:2])
+        m["pushed_mm"] = M.pushed_mm(start, touched)
     c.lift_to(LIFT_HEIGHT)
     advance(1.875 * LIFT_HEIGHT / P.LIFT_SPEED + 0.3, "lift")  # min-jerk at LIFT_SPEED, settle
     rel0 = in_palm_frame(b, b.object_pose(name)[0]) if name else None
-    jitter = [0.0, 0]
-
-    def during_hold(_):
-        for v in b.joint_velocities():
-            jitter[0] += v * v
-        jitter[1] += 4
-
-    advance(HOLD_TIME, "hold", during_hold)
+    velocities = []
+    advance(HOLD_TIME, "hold", lambda _: velocities.extend(b.joint_velocities()))
     m["joints_after_hold"] = b.joint_positions()
-    m["jitter_rms"] = math.sqrt(jitter[0] / max(jitter[1], 1))
+    m["jitter_rms"] = M.rms(velocities)
     if name:
-        rel1 = in_palm_frame(b, b.object_pose(name)[0])
-        m["slip_hold_mm"] = 1000.0 * distance(rel0, rel1)
+        m["slip_hold_mm"] = M.slip_mm(rel0, in_palm_frame(b, b.object_pose(name)[0]))
 
     def shake(i):
         t = i * b.timestep
@@ -142,11 +117,10 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     advance(0.3, "shake")
     if name:
         pos = b.object_pose(name)[0]
-        rel2 = in_palm_frame(b, pos)
-        m["slip_mm"] = 1000.0 * distance(rel0, rel2)
+        m["slip_mm"] = M.slip_mm(rel0, in_palm_frame(b, pos))
         m["lifted_mm"] = 1000.0 * (pos[2] - start[2])
-        m["held"] = (pos[2] - start[2] >= HELD_FRACTION * LIFT_HEIGHT
-                     and abs(pos[1]) < 0.05 and abs(pos[0]) < 0.05)
+        palm = b.link_pose(names.PALM_LINK)[0]
+        m["held"] = M.held(start, pos, LIFT_HEIGHT, palm[:2])
         m["max_penetration_mm"] = 1000.0 * max_pen[0]
     c.driver.start(Goal.from_percent(100.0, 100.0), b.time, c.tendon)
     advance(1.0, "release")
@@ -166,11 +140,9 @@ def tip_gap(backend):
     ends = []
     for finger in names.FINGERS:
         (x, y, z), q = backend.link_pose(names.link_of(finger, "tip"))
-        # rotate (tip length, 0, 0) from link to world: inverse of inverse
-        qi = (-q[0], -q[1], -q[2], q[3])
-        d = rotate_inverse(qi, (P.TIP_LINK_EXTENT[0][1], 0.0, 0.0))
+        d = M.rotate(q, (P.TIP_LINK_EXTENT[0][1], 0.0, 0.0))
         ends.append((x + d[0], y + d[1], z + d[2]))
-    return distance(*ends)
+    return M.distance(*ends)
 
 
 def closure_percent(backend):

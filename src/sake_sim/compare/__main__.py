@@ -1,0 +1,3 @@
+from sake_sim.compare.cli import main
+
+raise SystemExit(main())

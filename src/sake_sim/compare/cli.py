@@ -1,0 +1,103 @@
+"""Engine comparison: the paper's grasp sequence over engines, settings and objects.
+
+    python -m sake_sim.compare --variants bullet dart dart-ode --objects soup_can \\
+        --seeds 5 --jobs 2 --out compare_out
+
+Writes trials.csv (one row per trial), summary.md (aggregate table),
+metrics.png (plots) and filmstrip_<variant>.png (one grasp per variant,
+drawn from its poses) into --out. A trial is a pure function of (object,
+variant, seed), so trials run in parallel and the same seed gives the same
+numbers.
+"""
+import argparse
+import multiprocessing
+import os
+import sys
+import time
+
+from sake_sim.backends.base import PhysicsError
+from sake_sim.compare import report
+from sake_sim.compare.trial import run_trial
+from sake_sim.compare.variants import DEFAULT_OBJECTS, DEFAULT_VARIANTS, VARIANTS, resolve
+from sake_sim.scenes.objects import object_names
+
+
+def _one(task):
+    variant, options, obj, seed = task
+    try:
+        m, _ = run_trial(obj, seed=seed, **options)
+    except PhysicsError as e:  # a diverged engine is a result, not a crash
+        m = {"object": obj, "seed": seed, "engine": options.get("engine"), "held": False,
+             "error": str(e)[:200]}
+    m["variant"] = variant
+    return m
+
+
+def run(variants, objects, seeds, jobs=1, progress=True):
+    """Runs every (variant, object, seed) trial; returns the list of metric dicts."""
+    tasks = [(v, opts, o, s) for v, opts in variants for o in objects for s in range(seeds)]
+    out = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(tasks), unit="trial", desc="grasp trials", file=sys.stderr)
+    if jobs > 1:
+        with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+            for m in pool.imap_unordered(_one, tasks):
+                out.append(m)
+                bar and bar.update()
+    else:
+        for t in tasks:
+            out.append(_one(t))
+            bar and bar.update()
+    bar and bar.close()
+    out.sort(key=lambda m: (m["variant"], m["object"], m["seed"]))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--variants", nargs="+", default=list(DEFAULT_VARIANTS),
+                    help="from: %s" % ", ".join(VARIANTS))
+    ap.add_argument("--objects", nargs="+", default=list(DEFAULT_OBJECTS),
+                    help="from: %s" % ", ".join(object_names()))
+    ap.add_argument("--seeds", type=int, default=3, help="trials per object and variant")
+    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
+    ap.add_argument("--out", default="compare_out")
+    ap.add_argument("--no-pictures", action="store_true", help="skip plots and filmstrips")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    try:
+        variants = resolve(args.variants)
+        bad = [o for o in args.objects if o not in object_names()]
+        if bad:
+            raise ValueError("unknown object(s) %s; choose from: %s"
+                             % (", ".join(bad), ", ".join(object_names())))
+    except ValueError as e:
+        ap.error(str(e))
+    if args.seeds < 1 or args.jobs < 1:
+        ap.error("--seeds and --jobs must be at least 1")
+    os.makedirs(args.out, exist_ok=True)
+    t0 = time.perf_counter()
+    trials = run(variants, args.objects, args.seeds, args.jobs, progress=not args.quiet)
+    wall = time.perf_counter() - t0
+    report.write_csv(trials, os.path.join(args.out, "trials.csv"))
+    table = report.summary_markdown(trials)
+    with open(os.path.join(args.out, "summary.md"), "w") as f:
+        f.write("# sake_sim engine comparison\n\n%d trials in %.0f s with %d jobs.\n\n"
+                % (len(trials), wall, args.jobs))
+        f.write(table)
+    if not args.no_pictures:
+        report.plot_metrics(trials, os.path.join(args.out, "metrics.png"))
+        for name, opts in variants:  # one grasp per variant: first object, seed 0
+            _, rec = run_trial(args.objects[0], seed=0, record=True, **opts)
+            report.filmstrip(rec, args.objects[0],
+                             os.path.join(args.out, "filmstrip_%s.png" % name),
+                             "%s: %s, seed 0" % (name, args.objects[0]))
+    print(table)
+    print("%d trials in %.1f s; outputs in %s" % (len(trials), wall, args.out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

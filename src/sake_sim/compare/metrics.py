@@ -1,0 +1,69 @@
+"""Grasp metrics as pure functions of measured poses and velocities (SI in, mm out).
+
+Kept apart from the trial loop so that each can be checked on constructed cases.
+"""
+import math
+import statistics
+
+#: A grasp succeeded when the object rose at least this fraction of the lift and
+#: stayed between the fingers (within HELD_RADIUS of the palm axis).
+HELD_FRACTION = 0.8
+HELD_RADIUS = 0.05  # m
+
+
+def distance(a, b):
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
+
+
+def rotate(q, v, inverse=False):
+    """Rotates vector v by unit quaternion q = (x, y, z, w) (or by its inverse)."""
+    x, y, z, w = q
+    if inverse:
+        x, y, z = -x, -y, -z
+    # v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
+    ux = y * v[2] - z * v[1]
+    uy = z * v[0] - x * v[2]
+    uz = x * v[1] - y * v[0]
+    return (v[0] + 2 * (w * ux + y * uz - z * uy),
+            v[1] + 2 * (w * uy + z * ux - x * uz),
+            v[2] + 2 * (w * uz + x * uy - y * ux))
+
+
+def in_frame(frame_pose, point):
+    """A world point expressed in the frame ((x, y, z), quaternion)."""
+    (px, py, pz), q = frame_pose
+    return rotate(q, (point[0] - px, point[1] - py, point[2] - pz), inverse=True)
+
+
+def held(start, end, lift_height, palm_xy=(0.0, 0.0)):
+    """The object rose with the lift and is still under the palm."""
+    return (end[2] - start[2] >= HELD_FRACTION * lift_height
+            and math.hypot(end[0] - palm_xy[0], end[1] - palm_xy[1]) < HELD_RADIUS)
+
+
+def slip_mm(relative_before, relative_after):
+    """How far the object moved relative to the palm, mm."""
+    return 1000.0 * distance(relative_before, relative_after)
+
+
+def pushed_mm(start, at_first_contact):
+    """How far the object slid on the floor before the fingers closed on it, mm (x-y)."""
+    return 1000.0 * distance(start[:2], at_first_contact[:2])
+
+
+def rms(values):
+    values = list(values)
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else 0.0
+
+
+def aggregate(trials, keys):
+    """Mean and standard deviation of each key over trials (non-numbers skipped)."""
+    out = {}
+    for k in keys:
+        vals = [float(t[k]) for t in trials if isinstance(t.get(k), (int, float))
+                and not isinstance(t.get(k), bool) and math.isfinite(float(t[k]))]
+        out[k] = (statistics.fmean(vals) if vals else math.nan,
+                  statistics.pstdev(vals) if len(vals) > 1 else 0.0)
+    flags = [bool(t["held"]) for t in trials if "held" in t]
+    out["success_rate"] = sum(flags) / len(flags) if flags else math.nan
+    return out

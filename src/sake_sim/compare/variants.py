@@ -1,0 +1,31 @@
+"""The engine settings a comparison can run, by name.
+
+Each is the keyword arguments of :func:`sake_sim.compare.trial.run_trial`.
+"""
+VARIANTS = {
+    "bullet": dict(engine="bullet"),
+    "dart": dict(engine="dart"),  # DART with Bullet's collision detector (the default)
+    "dart-ode": dict(engine="dart", collision_detector="ode"),
+    "dart-fcl": dict(engine="dart", collision_detector="fcl"),
+    "dart-dart": dict(engine="dart", collision_detector="dart"),
+    "bullet-iters10": dict(engine="bullet", solver_iterations=10),
+    "bullet-iters200": dict(engine="bullet", solver_iterations=200),
+    "bullet-2ms": dict(engine="bullet", timestep=0.002),
+    "dart-2ms": dict(engine="dart", timestep=0.002),
+    "bullet-literal": dict(engine="bullet", servo_form="literal"),
+    "dart-literal": dict(engine="dart", servo_form="literal"),
+    # the paper's underactuation against a plain position-controlled coupled gripper
+    "bullet-coupled": dict(engine="bullet", actuation="coupled"),
+    "dart-coupled": dict(engine="dart", actuation="coupled"),
+}
+
+DEFAULT_VARIANTS = ("bullet", "dart", "dart-ode", "bullet-coupled", "dart-coupled")
+DEFAULT_OBJECTS = ("soup_can", "coffee_can", "cracker_box", "tennis_ball", "baseball")
+
+
+def resolve(names):
+    unknown = [n for n in names if n not in VARIANTS]
+    if unknown:
+        raise ValueError("unknown variant(s) %s; choose from: %s"
+                         % (", ".join(unknown), ", ".join(VARIANTS)))
+    return [(n, VARIANTS[n]) for n in names]
