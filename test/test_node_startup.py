@@ -24,3 +24,53 @@ def test_unknown_names_stop_the_node_with_the_choices(arg, listed):
     proc = launch(arg)
     assert "unknown" in proc.stdout and listed in proc.stdout, proc.stdout[-3000:]
     assert "process has died" in proc.stdout or "has died" in proc.stdout
+
+
+def test_shutdown_with_a_goal_in_flight_ends_the_goal_and_every_process():
+    """SIGINT to roslaunch while a client waits: the client gets a terminal state,
+    the node and master exit (no stuck threads, no orphans)."""
+    import os
+    import signal
+    import sys
+    import time
+
+    port = free_port()
+    env = ros_env(ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
+                            "robot_state_publisher:=false", "calibrate_on_start:=false",
+                            "object:=empty"], env=env, cwd=ROOT, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    client_code = (
+        "import rospy, actionlib\n"
+        "from control_msgs.msg import *\n"
+        "rospy.init_node('c')\n"
+        "ac = actionlib.SimpleActionClient('/ezgripper/main', GripperCommandAction)\n"
+        "assert ac.wait_for_server(rospy.Duration(60))\n"
+        "ac.send_goal(GripperCommandGoal(command=GripperCommand(0.0, 100.0)))\n"
+        "print('SENT', flush=True)\n"
+        "ok = ac.wait_for_result(rospy.Duration(30))\n"
+        "print('STATE', ok, ac.get_state(), flush=True)\n")
+    client = subprocess.Popen([sys.executable, "-c", client_code], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        line = client.stdout.readline()
+        while line and "SENT" not in line:
+            line = client.stdout.readline()
+        assert "SENT" in line
+        os.killpg(sim.pid, signal.SIGINT)
+        out, _ = sim.communicate(timeout=60)  # hang detection, not a speed check
+        assert sim.returncode == 0, out[-3000:]
+        assert "Traceback" not in out, out[-3000:]
+        rest, _ = client.communicate(timeout=60)
+        # the goal reached a terminal state before the server went away:
+        # ABORTED (4) by the shutdown, or SUCCEEDED (3) if the close finished first
+        assert "STATE True 4" in rest or "STATE True 3" in rest, rest[-2000:]
+    finally:
+        for p in (sim, client):
+            if p.poll() is None:
+                p.kill()
+    time.sleep(0.5)
+    # roslaunch ran in its own session: nothing of that session may be left
+    leftovers = subprocess.run(["pgrep", "-s", str(sim.pid)], stdout=subprocess.PIPE,
+                               text=True).stdout
+    assert leftovers == "", leftovers

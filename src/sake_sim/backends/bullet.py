@@ -129,21 +129,24 @@ class BulletBackend(Backend):
         return self._steps * self.timestep
 
     def step(self):
-        p = self._p
+        # The hot path calls pybullet's functions directly: BulletClient's __getattr__
+        # builds a partial on every call (~1 us each).
+        cid = self._p._client
         if self._torques is not None:
-            q, qd = self._q, self._qd
-            total = [t + spring_torque(q[i], qd[i], self._rates[i])
-                     for i, t in enumerate(self._torques)]
-            p.setJointMotorControlArray(self._gripper, self._joints, p.TORQUE_CONTROL, forces=total)
-        p.stepSimulation()
+            q, qd, rates = self._q, self._qd, self._rates
+            total = [t + spring_torque(q[i], qd[i], rates[i]) for i, t in enumerate(self._torques)]
+            pybullet.setJointMotorControlArray(self._gripper, self._joints, pybullet.TORQUE_CONTROL,
+                                               forces=total, physicsClientId=cid)
+        pybullet.stepSimulation(physicsClientId=cid)
         self._steps += 1
         self._read_state()
         self.check_finite(self._q, self._qd)
 
     def _read_state(self):
-        states = self._p.getJointStates(self._gripper, self._joints)
-        self._q = tuple(s[0] for s in states)
-        self._qd = tuple(s[1] for s in states)
+        states = pybullet.getJointStates(self._gripper, self._joints,
+                                         physicsClientId=self._p._client)
+        self._q = (states[0][0], states[1][0], states[2][0], states[3][0])
+        self._qd = (states[0][1], states[1][1], states[2][1], states[3][1])
 
     # --- gripper ------------------------------------------------------------
     def joint_positions(self):
@@ -169,13 +172,15 @@ class BulletBackend(Backend):
     def proximity_distances(self):
         # rayTestBatch takes one parent link per call: one call per sensor link.
         n = len(P.PROXIMITY_RAY_FRACTIONS)
+        cid = self._p._client
         out = []
         for k in range(4):
             sl = slice(k * n, (k + 1) * n)
-            hits = self._p.rayTestBatch(self._ray_from[sl], self._ray_to[sl],
-                                        parentObjectUniqueId=self._gripper,
-                                        parentLinkIndex=self._ray_links[k * n],
-                                        collisionFilterMask=_OBJECTS_GROUP)
+            hits = pybullet.rayTestBatch(self._ray_from[sl], self._ray_to[sl],
+                                         parentObjectUniqueId=self._gripper,
+                                         parentLinkIndex=self._ray_links[k * n],
+                                         collisionFilterMask=_OBJECTS_GROUP,
+                                         physicsClientId=cid)
             best = math.inf
             for h in hits:
                 if h[0] >= 0 and h[0] != self._gripper:

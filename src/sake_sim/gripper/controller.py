@@ -67,14 +67,15 @@ class GripperController:
         qd = b.joint_velocities()
         tendon = C.tendon_closure(q)
         ref = self.reference
-        report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
-                                    ref.finished(t))
+        new_pos, vel, acc = ref.sample(t)
+        report = self.driver.update(t, tendon, self.mean_torque(), new_pos, ref.finished(t))
         if report is not None:
             self.reports.append(report)
         sp = self.driver.setpoint
         if sp.version != self._version:
             self._version = sp.version
             self._on_new_setpoint(sp, t, q, tendon)
+            new_pos, vel, acc = ref.sample(t)
         self._until_sensing -= 1
         if self._until_sensing <= 0:  # the sensors sample at their own rate
             self._until_sensing = self._sensing_every
@@ -86,7 +87,6 @@ class GripperController:
             self.torques = (0.0,) * 4
             b.set_joint_torques(self.torques)
         else:
-            new_pos, vel, acc = self.reference.sample(t)
             if self.actuation == "coupled":
                 half = 0.5 * new_pos
                 self.targets = (half,) * 4

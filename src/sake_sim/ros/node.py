@@ -42,6 +42,10 @@ from sake_sim.simulation import Simulation
 JOINT_STATE_RATE = 100.0  # Hz, as Gazebo's joint state plugin (DRV notes)
 NOETIC_JOINT_STATE_RATE = 50.0  # Hz, interface B's driver (DRV)
 FEEDBACK_PERIOD = 0.05  # s between interface B feedback messages. CHOSEN.
+#: /clock messages per second of sim time. CHOSEN: gazebo_ros throttles /clock too
+#: (pub_clock_frequency, 100 Hz); publishing at every 1 ms step capped the node at
+#: ~2x real time, since each rospy publish costs about as much as a physics step.
+CLOCK_RATE = 200.0
 INTERFACES = ("driver", "noetic")
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulated servo does not heat: it reports this temperature and voltage. CHOSEN.
@@ -154,6 +158,9 @@ class SimNode:
         gui = bool(rospy.get_param("~gui", False))
         self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
         self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
+        self.clock_rate = float(rospy.get_param("~clock_rate", CLOCK_RATE))
+        if not (math.isfinite(self.clock_rate) and self.clock_rate > 0):
+            raise ValueError("~clock_rate must be positive, got %r" % self.clock_rate)
         if engine not in backends.ENGINES:
             raise ValueError("unknown engine %r; valid: %s" % (engine, ", ".join(backends.ENGINES)))
         if not math.isfinite(self.rate) or self.rate < 0:
@@ -224,6 +231,7 @@ class SimNode:
         rate = NOETIC_JOINT_STATE_RATE if self.interface == "noetic" else JOINT_STATE_RATE
         js_every = max(1, int(round(1.0 / (rate * dt))))
         diag_every = max(1, int(round(DIAGNOSTICS_PERIOD / dt)))
+        clock_every = max(1, int(round(1.0 / (self.clock_rate * dt))))
         wall0 = time.monotonic()
         sim0 = self.sim.time
         behind_warned = 0.0
@@ -238,12 +246,13 @@ class SimNode:
                 rospy.signal_shutdown("simulation failed: %s" % e)
                 return
             n += 1
-            stamp = rospy.Time.from_sec(self.sim.time)
-            self.clock.publish(Clock(clock=stamp))
-            if n % js_every == 0:
-                self.publish_states(stamp)
-            if n % diag_every == 0:
-                self.publish_diagnostics(stamp)
+            if n % clock_every == 0 or n % js_every == 0:
+                stamp = rospy.Time.from_sec(self.sim.time)
+                self.clock.publish(Clock(clock=stamp))  # never a stamp ahead of /clock
+                if n % js_every == 0:
+                    self.publish_states(stamp)
+                if n % diag_every == 0:
+                    self.publish_diagnostics(stamp)
             if self.rate > 0:
                 ahead = (self.sim.time - sim0) / self.rate - (time.monotonic() - wall0)
                 if ahead > 0:
