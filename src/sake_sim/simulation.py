@@ -10,7 +10,7 @@ import threading
 from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper.controller import GripperController
-from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome
+from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
 
 
 class Ticket:
@@ -85,7 +85,6 @@ class SimGripper:
         """Ends every waiting goal (at shutdown) so no client is left hanging."""
         with self.lock:
             if self._ticket is not None:
-                from sake_sim.gripper.driver import Report
                 self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0,
                                            False, False))
                 self._ticket = None

@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """Interface A contract against the running simulator (no object in the scene)."""
 import math
-import time
 import unittest
 
 import actionlib

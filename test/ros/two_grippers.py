@@ -8,7 +8,6 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import GripperCommand, GripperCommandAction, GripperCommandGoal
 from diagnostic_msgs.msg import DiagnosticArray
-from std_srvs.srv import Empty
 
 from rostest_helpers import JointWatcher
 

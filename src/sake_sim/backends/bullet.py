@@ -15,7 +15,7 @@ from pybullet_utils import bullet_client
 
 from sake_sim.backends.base import Backend, Contact, spring_torque
 from sake_sim.gripper import params as P
-from sake_sim.model import names
+from sake_sim.model import names, sensors
 
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2
@@ -63,19 +63,9 @@ class BulletBackend(Backend):
                              linearDamping=0.0, angularDamping=0.0)
         # Switch the default velocity motors off so TORQUE_CONTROL acts.
         p.setJointMotorControlArray(g, self._joints, p.VELOCITY_CONTROL, forces=[0.0] * 4)
-        # Rays in each sensor link's frame: x is the ray, along the inner-face normal.
-        self._ray_from, self._ray_to, self._ray_links = [], [], []
-        for sensor, (finger, segment) in zip(names.SENSORS, [(f, s) for f in names.FINGERS
-                                                               for s in names.SEGMENTS]):
-            extent = P.BASE_LINK_EXTENT if segment == "base" else P.TIP_LINK_EXTENT
-            length = extent[0][1] - extent[0][0]
-            for frac in P.PROXIMITY_RAY_FRACTIONS:
-                # Sensor frame (URDF rpy 0 pi/2 0): x out of the face, z along the link's x.
-                offset = (frac - 0.5) * length
-                self._ray_from.append((-P.PROXIMITY_RAY_INSET, 0.0, offset))
-                self._ray_to.append((P.PROXIMITY_RANGE, 0.0, offset))
-                self._ray_links.append(links[sensor])
-        self._ray_length = P.PROXIMITY_RANGE + P.PROXIMITY_RAY_INSET
+        # One batch of rays per sensor link, in that link's frame (sake_sim.model.sensors).
+        self._rays = [([a for a, _ in rays], [b for _, b in rays], links[sensor])
+                      for sensor, rays in zip(names.SENSORS, sensors.ray_segments())]
         self._objects = {}
         for spec in scene.objects:
             self._objects[spec.name] = self._make_object(spec)
@@ -171,21 +161,14 @@ class BulletBackend(Backend):
 
     def proximity_distances(self):
         # rayTestBatch takes one parent link per call: one call per sensor link.
-        n = len(P.PROXIMITY_RAY_FRACTIONS)
         cid = self._p._client
         out = []
-        for k in range(4):
-            sl = slice(k * n, (k + 1) * n)
-            hits = pybullet.rayTestBatch(self._ray_from[sl], self._ray_to[sl],
-                                         parentObjectUniqueId=self._gripper,
-                                         parentLinkIndex=self._ray_links[k * n],
-                                         collisionFilterMask=_OBJECTS_GROUP,
+        for starts, ends, link in self._rays:
+            hits = pybullet.rayTestBatch(starts, ends, parentObjectUniqueId=self._gripper,
+                                         parentLinkIndex=link, collisionFilterMask=_OBJECTS_GROUP,
                                          physicsClientId=cid)
-            best = math.inf
-            for h in hits:
-                if h[0] >= 0 and h[0] != self._gripper:
-                    best = min(best, h[2] * self._ray_length - P.PROXIMITY_RAY_INSET)
-            out.append(max(best, 0.0))
+            seen = [h[2] for h in hits if h[0] >= 0 and h[0] != self._gripper]
+            out.append(sensors.distance_from_fraction(min(seen)) if seen else math.inf)
         return tuple(out)
 
     def contacts(self):

@@ -16,7 +16,7 @@ import numpy as np
 
 from sake_sim.backends.base import Backend, Contact
 from sake_sim.gripper import params as P
-from sake_sim.model import names
+from sake_sim.model import names, sensors
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: Time constant of the velocity servos that emulate position control (lift and
@@ -126,19 +126,8 @@ class DartBackend(Backend):
         w.addSkeleton(g)
 
         self._sensor_nodes = [g.getBodyNode(s) for s in names.SENSORS]
-        self._ray_local = []  # per sensor: list of (from, to) in the sensor frame
-        for finger in names.FINGERS:
-            for segment in names.SEGMENTS:
-                extent = P.BASE_LINK_EXTENT if segment == "base" else P.TIP_LINK_EXTENT
-                length = extent[0][1] - extent[0][0]
-                rays = []
-                for frac in P.PROXIMITY_RAY_FRACTIONS:
-                    off = (frac - 0.5) * length  # sensor z runs along the link's x (URDF rpy)
-                    rays.append((np.array([-P.PROXIMITY_RAY_INSET, 0.0, off, 1.0]),
-                                 np.array([P.PROXIMITY_RANGE, 0.0, off, 1.0])))
-                self._ray_local.append(rays)
-        self._ray_length = P.PROXIMITY_RANGE + P.PROXIMITY_RAY_INSET
-
+        self._ray_local = [[(np.array(a + (1.0,)), np.array(b + (1.0,))) for a, b in rays]
+                           for rays in sensors.ray_segments()]  # homogeneous, sensor frame
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
         # Rays always go through Bullet's detector (the only one of DART's four that
@@ -291,17 +280,15 @@ class DartBackend(Backend):
 
     def proximity_distances(self):
         out = []
-        det = self._sensed
-        option, result = self._ray_option, self._ray_result
+        group, option, result = self._sensed, self._ray_option, self._ray_result
         for node, rays in zip(self._sensor_nodes, self._ray_local):
             M = node.getWorldTransform().matrix()
             best = math.inf
             for a, b in rays:
                 result.clear()
-                if det.raycast((M @ a)[:3], (M @ b)[:3], option, result) and result.hasHit():
-                    frac = result.mRayHits[0].mFraction
-                    best = min(best, frac * self._ray_length - P.PROXIMITY_RAY_INSET)
-            out.append(max(best, 0.0) if best < math.inf else best)
+                if group.raycast((M @ a)[:3], (M @ b)[:3], option, result) and result.hasHit():
+                    best = min(best, result.mRayHits[0].mFraction)
+            out.append(sensors.distance_from_fraction(best) if best < math.inf else math.inf)
         return tuple(out)
 
     def contacts(self):

@@ -1,7 +1,6 @@
 """Writes a comparison's outputs: CSV of trials, Markdown summary, plots, filmstrips."""
 import csv
 import math
-import os
 
 from sake_sim.compare import metrics as M
 

@@ -8,7 +8,6 @@ import math
 import time
 
 from sake_sim import backends
-from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
@@ -87,10 +86,8 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     c.reports.clear()
     t_close = b.time
     c.driver.start(Goal.from_percent(0.0, effort), b.time, c.tendon)
-    n = 0
     while not c.reports and b.time - t_close < CLOSE_TIMEOUT:
         advance(0.01, "close")
-        n += 1
     m["closing_time"] = b.time - t_close
     report = c.reports[-1] if c.reports else None
     m["close_stalled"] = bool(report and report.stalled)
@@ -143,7 +140,3 @@ def tip_gap(backend):
         d = M.rotate(q, (P.TIP_LINK_EXTENT[0][1], 0.0, 0.0))
         ends.append((x + d[0], y + d[1], z + d[2]))
     return M.distance(*ends)
-
-
-def closure_percent(backend):
-    return C.closure_to_percent(C.tendon_closure(backend.joint_positions()))
