@@ -8,6 +8,7 @@
   <arg name="interface" default="driver" doc="driver (interface A, ezgripper_driver, percent) or noetic (interface B, radians)"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>
+  <arg name="calibration_duration" default="4.0" doc="seconds of the calibration close (the real driver: about 4)"/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="robot_ns" default="ezgripper_single_mount" doc="interface B only"/>
   <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
@@ -27,6 +28,7 @@
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
+    <param name="calibration_duration" value="$(arg calibration_duration)"/>
   </node>
 
   <!-- interface B: node "ezgripper_controller", action /<robot_ns>/ezgripper_controller/<action_name>.
@@ -45,6 +47,7 @@
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
+    <param name="calibration_duration" value="$(arg calibration_duration)"/>
   </node>
 
   <node if="$(arg robot_state_publisher)" name="robot_state_publisher" pkg="robot_state_publisher"

@@ -74,3 +74,14 @@ def test_shutdown_with_a_goal_in_flight_ends_the_goal_and_every_process():
     leftovers = subprocess.run(["pgrep", "-s", str(sim.pid)], stdout=subprocess.PIPE,
                                text=True).stdout
     assert leftovers == "", leftovers
+
+
+def test_gui_without_a_display_is_a_clear_error():
+    port = free_port()
+    env = ros_env(ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    env.pop("DISPLAY", None)
+    proc = subprocess.run(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
+                           "robot_state_publisher:=false", "gui:=true"], env=env, cwd=ROOT,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=60)
+    assert "gui needs a display" in proc.stdout, proc.stdout[-3000:]

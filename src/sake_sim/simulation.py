@@ -29,12 +29,14 @@ class Ticket:
 class SimGripper:
     """One simulated gripper: backend + controller, guarded by a lock."""
 
-    def __init__(self, name, servo_ids, backend, interface="driver", servo_form="standard"):
+    def __init__(self, name, servo_ids, backend, interface="driver", servo_form="standard",
+                 calibration_duration=None):
         self.name = name
         self.servo_ids = list(servo_ids)
         self.backend = backend
         rules = NoeticRules() if interface == "noetic" else DriverRules()
-        self.controller = GripperController(backend, Driver(rules), servo_form=servo_form)
+        driver = Driver(rules) if calibration_duration is None else Driver(rules, calibration_duration)
+        self.controller = GripperController(backend, driver, servo_form=servo_form)
         self.lock = threading.RLock()
         self._ticket = None
         self._calibration = None
@@ -100,12 +102,13 @@ class Simulation:
     """Grippers stepping together in lock-step simulated time."""
 
     def __init__(self, grippers, engine="bullet", scene=None, interface="driver", gui=False,
-                 servo_form="standard", timestep=None):
+                 servo_form="standard", timestep=None, calibration_duration=None):
         self.grippers = {}
         for i, (name, ids) in enumerate(grippers.items()):
             b = backends.create(engine, gui=(gui and i == 0), timestep=timestep)
             b.load(scene)
-            self.grippers[name] = SimGripper(name, ids, b, interface, servo_form)
+            self.grippers[name] = SimGripper(name, ids, b, interface, servo_form,
+                                             calibration_duration)
         self.timestep = next(iter(self.grippers.values())).backend.timestep
 
     @property

@@ -102,9 +102,10 @@ class DriverContract(unittest.TestCase):
 
     def test_07_calibrate_service(self):
         self.send(50.0, 100.0)
+        duration = rospy.get_param("/ezgripper/calibration_duration", 4.0)
         t0 = rospy.Time.now()
         rospy.ServiceProxy(ACTION + "/calibrate", Empty)()
-        self.assertGreaterEqual((rospy.Time.now() - t0).to_sec(), 4.0)  # 4 s closed
+        self.assertGreaterEqual((rospy.Time.now() - t0).to_sec(), duration)  # closed that long
         self.assertLess(max(self.joints.fingers()), 0.05)  # then opened
 
     def test_08_new_goal_preempts(self):

@@ -7,6 +7,7 @@ are cast in the sensor links' frames in one ``rayTestBatch`` and see only
 collision group 1 (objects and floor), never the gripper (group 2).
 """
 import math
+import os
 
 import numpy as np
 import pybullet
@@ -27,6 +28,10 @@ class BulletBackend(Backend):
 
     def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver_iterations=None):
         super().__init__(timestep)
+        if gui and not os.environ.get("DISPLAY"):
+            # pybullet's GUI calls exit() when it cannot reach an X server.
+            raise ValueError("gui needs a display, and DISPLAY is not set; run headless "
+                             "(gui:=false) or start an X server")
         self._p = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self._solver_iterations = solver_iterations
         self._gripper = None

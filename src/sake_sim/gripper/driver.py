@@ -128,8 +128,9 @@ class _Move:
 class Driver:
     """Setpoint and running goal of one gripper's servo."""
 
-    def __init__(self, rules=None):
+    def __init__(self, rules=None, calibration_duration=P.CALIBRATION_DURATION):
         self.rules = rules or DriverRules()
+        self.calibration_duration = calibration_duration
         self.setpoint = Setpoint()
         self._move = None
         self._calibration_until = None
@@ -165,14 +166,14 @@ class Driver:
         return self._finish(Outcome.PREEMPTED, closure)
 
     def calibrate(self, now, closure):
-        """Starts calibration: close in torque mode for 4 s, then open (DRV).
+        """Starts calibration: close in torque mode (4 s by default), then open (DRV).
 
         Ends (preempts) a running goal. The simulated encoder has no offset to
         find, so "recording zero" changes nothing; the motion is the real one.
         """
         preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
         self._set(Mode.TORQUE, P.CLOSURE_MAX, P.JOINT_TORQUE_AT_FULL_EFFORT)
-        self._calibration_until = now + P.CALIBRATION_DURATION
+        self._calibration_until = now + self.calibration_duration
         self._calibration_open = False
         return preempted
 

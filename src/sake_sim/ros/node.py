@@ -158,6 +158,9 @@ class SimNode:
         gui = bool(rospy.get_param("~gui", False))
         self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
         self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
+        calibration = float(rospy.get_param("~calibration_duration", P.CALIBRATION_DURATION))
+        if not (math.isfinite(calibration) and calibration >= 0):
+            raise ValueError("~calibration_duration must be >= 0 s, got %r" % calibration)
         self.clock_rate = float(rospy.get_param("~clock_rate", CLOCK_RATE))
         if not (math.isfinite(self.clock_rate) and self.clock_rate > 0):
             raise ValueError("~clock_rate must be positive, got %r" % self.clock_rate)
@@ -167,7 +170,8 @@ class SimNode:
             raise ValueError("~real_time_factor must be >= 0 (0 = unpaced), got %r" % self.rate)
         scene = objects.scene_for(obj)
         rules = "noetic" if self.interface == "noetic" else "driver"
-        self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules)
+        self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules,
+                              calibration_duration=calibration)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
             with open(next(iter(self.sim.grippers.values())).backend.urdf_path) as f:
                 rospy.set_param("robot_description", f.read())
