@@ -88,7 +88,7 @@ class SimGripper:
         with self.lock:
             if self._ticket is not None:
                 self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0,
-                                           False, False))
+                                           False, False, "simulator shutting down"))
                 self._ticket = None
             if self._calibration is not None:
                 self._calibration.set()

@@ -58,12 +58,15 @@ class DriverContract(unittest.TestCase):
         for j in FINGER_JOINTS:
             self.assertIn(j, msg.name)
         n0 = len(self.joints.stamps)
-        t0 = rospy.Time.now().to_sec()
         rospy.sleep(1.0)
-        stamps = [s for s in self.joints.stamps[n0:] if s >= t0]
-        span = stamps[-1] - stamps[0]
-        self.assertGreaterEqual((len(stamps) - 1) / span, 95.0)  # 100 Hz of sim time
-        self.assertAlmostEqual(msg.header.stamp.to_sec(), msg.header.stamp.to_sec())
+        stamps = self.joints.stamps[n0:]
+        # Published every 10 ms of sim time. The sim runs unpaced here (~700 msgs per
+        # wall second), so a subscriber may drop some: judge the publisher by the
+        # spacing of the stamps it sent, not by how many arrived.
+        gaps = sorted(round(b - a, 6) for a, b in zip(stamps, stamps[1:]))
+        self.assertGreater(len(gaps), 20)
+        self.assertAlmostEqual(gaps[len(gaps) // 2], 0.01, delta=1e-4)  # median: 100 Hz
+        self.assertGreaterEqual(gaps[0], 0.01 - 1e-4)  # never faster
 
     def test_03_open(self):
         state, res = self.send(100.0, 100.0)
@@ -113,7 +116,9 @@ class DriverContract(unittest.TestCase):
         first = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
         first.wait_for_server(rospy.Duration(10))
         first.send_goal(goal(0.0, 100.0))
-        rospy.sleep(0.2)
+        end = rospy.Time.now() + rospy.Duration(10)
+        while first.get_state() != GoalStatus.ACTIVE and rospy.Time.now() < end:
+            rospy.sleep(0.005)  # preempt a goal that is really running
         state, res = self.send(100.0, 100.0)
         first.wait_for_result(rospy.Duration(10))
         self.assertEqual(first.get_state(), GoalStatus.PREEMPTED)
@@ -122,17 +127,20 @@ class DriverContract(unittest.TestCase):
     def test_09_cancel_holds_position(self):
         self.send(100.0, 100.0)
         self.client.send_goal(goal(0.0, 100.0))
-        rospy.sleep(0.6)
+        end = rospy.Time.now() + rospy.Duration(10)
+        while sum(self.joints.fingers()) < 0.3 and rospy.Time.now() < end:
+            rospy.sleep(0.01)  # cancel once the fingers are on their way, not by the clock
         self.client.cancel_goal()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
-        rospy.sleep(0.1)
+        rospy.sleep(0.3)  # let the fingers' momentum settle
         held = self.joints.fingers()
-        rospy.sleep(0.5)
+        rospy.sleep(1.0)
         later = self.joints.fingers()
         self.assertGreater(sum(held), 0.2)  # it had started closing
+        self.assertLess(sum(held), 3.0)  # and had not closed yet
         for a, b in zip(held, later):
-            self.assertAlmostEqual(a, b, delta=0.05)
+            self.assertAlmostEqual(a, b, delta=0.03)  # then it holds
 
     def test_10_malformed_goals_get_a_terminal_state_and_the_node_keeps_serving(self):
         for bad in ((math.nan, 50.0), (50.0, math.inf), (-math.inf, 10.0)):

@@ -54,7 +54,10 @@ class NoeticContract(unittest.TestCase):
         t0 = rospy.Time.now()
         state, res, feedback = self.send(CLOSED, 1.0)
         self.assertEqual(state, GoalStatus.ABORTED)  # the soup can stops the fingers
-        self.assertAlmostEqual((rospy.Time.now() - t0).to_sec(), 3.0, delta=0.5)
+        self.assertIn("after 3.0 s", self.client.get_goal_status_text())
+        elapsed = (rospy.Time.now() - t0).to_sec()  # sim time; includes goal dispatch
+        self.assertGreaterEqual(elapsed, 3.0)
+        self.assertLess(elapsed, 5.0)
         self.assertGreater(len(feedback), 5)  # feedback while moving
         self.assertGreater(res.position, OPEN + 0.3)
 
@@ -64,7 +67,9 @@ class NoeticContract(unittest.TestCase):
         msg = GripperCommandActionGoal()
         msg.goal.command.position, msg.goal.command.max_effort = OPEN, 0.5
         pub.publish(msg)
-        rospy.sleep(2.0)
+        end = rospy.Time.now() + rospy.Duration(10)
+        while abs(self.joints.wait().position[0] - OPEN) > 0.15 and rospy.Time.now() < end:
+            rospy.sleep(0.01)
         self.assertLess(abs(self.joints.wait().position[0] - OPEN), 0.15)
         rospy.ServiceProxy(ACTION + "/calibrate", Empty)()
 

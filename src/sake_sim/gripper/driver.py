@@ -73,11 +73,12 @@ class Goal:
 class Report:
     """A finished goal: outcome and what the simulation measured (SI)."""
 
-    __slots__ = ("outcome", "closure", "torque", "stalled", "reached_goal")
+    __slots__ = ("outcome", "closure", "torque", "stalled", "reached_goal", "text")
 
-    def __init__(self, outcome, closure, torque, stalled, reached_goal):
+    def __init__(self, outcome, closure, torque, stalled, reached_goal, text=""):
         self.outcome, self.closure, self.torque = outcome, closure, torque
         self.stalled, self.reached_goal = stalled, reached_goal
+        self.text = text  # why, when it did not succeed
 
     def __repr__(self):
         return "Report(%s, closure=%.3f, torque=%.3f, stalled=%s, reached=%s)" % (
@@ -214,7 +215,11 @@ class Driver:
                 return self._finish(Outcome.SUCCEEDED, closure, torque)
             move.previous = closure
         if elapsed >= self.rules.timeout:
-            return self._finish(self.rules.timeout_outcome, closure, torque)
+            report = self._finish(self.rules.timeout_outcome, closure, torque)
+            if report.outcome == Outcome.ABORTED:
+                report.text = "not within %.2f rad of the goal after %.1f s" % (
+                    P.NOETIC_GOAL_TOLERANCE, self.rules.timeout)
+            return report
         return None
 
     def _finish(self, outcome, closure, torque=0.0):

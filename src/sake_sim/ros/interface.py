@@ -43,10 +43,10 @@ def noetic_result_from_report(report):
                                 stalled=report.stalled, reached_goal=report.reached_goal)
 
 
-def noetic_feedback(closure, gripper):
+def noetic_feedback(closure, torque):
+    """Interface B feedback: knuckle angle (its radians) and effort 0..1 while moving."""
     return GripperCommandFeedback(position=C.closure_to_noetic(closure),
-                                  effort=gripper.controller.mean_torque()
-                                  / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                  effort=torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
                                   stalled=False, reached_goal=False)
 
 

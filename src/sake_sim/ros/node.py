@@ -34,6 +34,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
+from sake_sim.gripper.driver import Outcome
 from sake_sim.model import names
 from sake_sim.ros import interface
 from sake_sim.scenes import objects
@@ -56,8 +57,6 @@ SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
 class GripperEndpoint:
     """Interface A for one gripper: action, calibrate service, sensor/lift/object topics."""
 
-    feedback = False
-
     def __init__(self, gripper, base):
         self.gripper = gripper
         self.base = base
@@ -79,6 +78,10 @@ class GripperEndpoint:
 
     def result(self, report):
         return interface.result_from_report(report)
+
+    def feedback(self):
+        """Feedback while moving, or None: the real interface A driver sends none."""
+        return None
 
     def on_lift(self, msg):
         h = msg.data
@@ -115,32 +118,33 @@ class GripperEndpoint:
             if rospy.is_shutdown():
                 self.server.set_aborted(text="simulator shutting down")
                 return
-            if self.feedback and time.monotonic() >= next_feedback:
+            if time.monotonic() >= next_feedback:
                 next_feedback = time.monotonic() + FEEDBACK_PERIOD
-                self.server.publish_feedback(interface.noetic_feedback(self.gripper.closure(),
-                                                                       self.gripper))
+                fb = self.feedback()
+                if fb is not None:
+                    self.server.publish_feedback(fb)
         report = ticket.report
         result = self.result(report)
-        if report.outcome.value == "succeeded":
+        if report.outcome == Outcome.SUCCEEDED:
             self.server.set_succeeded(result)
-        elif report.outcome.value == "preempted":
-            self.server.set_preempted(result)
+        elif report.outcome == Outcome.PREEMPTED:
+            self.server.set_preempted(result, text=report.text or "preempted")
         else:
-            self.server.set_aborted(result, text="aborted (interface B: not within %.1f rad "
-                                    "of the goal after %.0f s)" % (P.NOETIC_GOAL_TOLERANCE,
-                                                                   P.NOETIC_TIMEOUT))
+            self.server.set_aborted(result, text=report.text or "aborted")
 
 
 class NoeticEndpoint(GripperEndpoint):
     """Interface B (the noetic-era driver): radians, effort 0..1, feedback, 3 s rule."""
-
-    feedback = True
 
     def goal_from_msg(self, cmd):
         return interface.noetic_goal_from_msg(cmd)
 
     def result(self, report):
         return interface.noetic_result_from_report(report)
+
+    def feedback(self):
+        g = self.gripper
+        return interface.noetic_feedback(g.closure(), g.controller.mean_torque())
 
 
 class SimNode:
