@@ -60,7 +60,7 @@ def test_shutdown_with_a_goal_in_flight_ends_the_goal_and_every_process():
         os.killpg(sim.pid, signal.SIGINT)
         out, _ = sim.communicate(timeout=60)  # hang detection, not a speed check
         assert sim.returncode == 0, out[-3000:]
-        assert "Traceback" not in out, out[-3000:]
+        assert "Traceback" not in out, out[-6000:]
         rest, _ = client.communicate(timeout=60)
         # the goal reached a terminal state before the server went away:
         # ABORTED (4) by the shutdown, or SUCCEEDED (3) if the close finished first

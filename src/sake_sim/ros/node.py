@@ -105,7 +105,14 @@ class GripperEndpoint:
             rospy.logerr("%s: rejected goal: %s", self.base, e)
             self.server.set_aborted(interface.result_for_rejected(goal.command), text=str(e))
             return
-        ticket = self.gripper.start(sim_goal)
+        try:
+            self._follow(self.gripper.start(sim_goal))
+        except rospy.ROSException:
+            if not rospy.is_shutdown():
+                raise  # shutting down: the goal was aborted, the topics are gone
+
+    def _follow(self, ticket):
+        """Waits for the goal's report, relaying preemption, cancel and feedback."""
         next_feedback = 0.0
         while not ticket.done.wait(0.005):
             if self.server.is_preempt_requested():
@@ -229,9 +236,18 @@ class SimNode:
         rospy.spin()
 
     def shutdown(self):
-        """Stops the physics thread and ends every waiting goal, so no client hangs."""
+        """Stops the physics thread and ends every waiting goal, so no client hangs.
+
+        The engines are released only once the physics thread has stopped: it may be
+        inside a step when rospy starts shutting down.
+        """
         self._stop.set()
-        self.thread.join(timeout=2.0)
+        for g in self.sim.grippers.values():
+            g.abort_all()
+        self.thread.join(timeout=30.0)
+        if self.thread.is_alive():
+            rospy.logwarn("sake_sim: physics thread did not stop; leaving the engines open")
+            return
         self.sim.close()
 
     def loop(self):
@@ -256,11 +272,18 @@ class SimNode:
             n += 1
             if n % clock_every == 0 or n % js_every == 0:
                 stamp = rospy.Time.from_sec(self.sim.time)
-                self.clock.publish(Clock(clock=stamp))  # never a stamp ahead of /clock
-                if n % js_every == 0:
-                    self.publish_states(stamp)
-                if n % diag_every == 0:
-                    self.publish_diagnostics(stamp)
+                try:
+                    self.clock.publish(Clock(clock=stamp))  # never a stamp ahead of /clock
+                    if n % js_every == 0:
+                        self.publish_states(stamp)
+                    if n % diag_every == 0:
+                        self.publish_diagnostics(stamp)
+                except rospy.ROSException:
+                    # rospy closes every topic in its own shutdown hook, possibly while
+                    # this thread is between its shutdown check and a publish.
+                    if rospy.is_shutdown() or self._stop.is_set():
+                        return
+                    raise
             if self.rate > 0:
                 ahead = (self.sim.time - sim0) / self.rate - (time.monotonic() - wall0)
                 if ahead > 0:
