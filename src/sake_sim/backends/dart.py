@@ -126,8 +126,10 @@ class DartBackend(Backend):
         w.addSkeleton(g)
 
         self._sensor_nodes = [g.getBodyNode(s) for s in names.SENSORS]
-        self._ray_local = [[(np.array(a + (1.0,)), np.array(b + (1.0,))) for a, b in rays]
-                           for rays in sensors.ray_segments()]  # homogeneous, sensor frame
+        # Per sensor, a 4 x 2n matrix of homogeneous ray starts and ends (sensor frame),
+        # so one product per sensor puts all its rays in the world.
+        self._ray_local = [np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]).T
+                           for rays in sensors.ray_segments()]
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
         # Rays always go through Bullet's detector (the only one of DART's four that
@@ -281,12 +283,13 @@ class DartBackend(Backend):
     def proximity_distances(self):
         out = []
         group, option, result = self._sensed, self._ray_option, self._ray_result
-        for node, rays in zip(self._sensor_nodes, self._ray_local):
-            M = node.getWorldTransform().matrix()
+        for node, local in zip(self._sensor_nodes, self._ray_local):
+            world = (node.getWorldTransform().matrix() @ local)[:3].T
+            n = len(world) // 2
             best = math.inf
-            for a, b in rays:
+            for k in range(n):
                 result.clear()
-                if group.raycast((M @ a)[:3], (M @ b)[:3], option, result) and result.hasHit():
+                if group.raycast(world[k], world[n + k], option, result) and result.hasHit():
                     best = min(best, result.mRayHits[0].mFraction)
             out.append(sensors.distance_from_fraction(best) if best < math.inf else math.inf)
         return tuple(out)
