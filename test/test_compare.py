@@ -35,6 +35,13 @@ def test_slip_is_measured_in_the_palm_frame():
     assert M.slip_mm(before, after) == pytest.approx(0.0, abs=1e-9)
 
 
+def test_rotation_of_a_known_tilt():
+    assert M.rotation_deg((0, 0, 0, 1), (0, 0, 0, 1)) == pytest.approx(0.0)
+    q = (math.sin(math.radians(12.5)), 0.0, 0.0, math.cos(math.radians(12.5)))  # 25 deg about x
+    assert M.rotation_deg((0, 0, 0, 1), q) == pytest.approx(25.0)
+    assert M.rotation_deg(q, tuple(-c for c in q)) == pytest.approx(0.0)  # same rotation
+
+
 def test_pushed_counts_only_the_floor_plane():
     assert M.pushed_mm((0, 0, 0.05), (0.003, 0.004, 0.09)) == pytest.approx(5.0)
 
@@ -65,6 +72,7 @@ def test_a_tiny_comparison_writes_every_output(tmp_path):
         assert float(r["steps_per_s"]) > 0
     table = (out / "summary.md").read_text()
     assert "| bullet | tennis_ball | 1 | 1/1 |" in table
+    assert float(rows[0]["tilt_deg"]) >= 0.0
 
 
 def test_same_seed_same_numbers():

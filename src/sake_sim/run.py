@@ -43,8 +43,9 @@ def main(argv=None):
               "released: %s" % (m["pushed_mm"], m["lifted_mm"], m["slip_mm"],
                                 "yes" if m["held"] else "NO",
                                 "yes" if m["released"] else "NO"))
-        print("  largest penetration %.2f mm; finger jitter while holding %.3f rad/s RMS"
-              % (m["max_penetration_mm"], m["jitter_rms"]))
+        print("  object turned %.1f deg in the grasp; largest penetration %.2f mm; finger "
+              "jitter while holding %.3f rad/s RMS"
+              % (m["tilt_deg"], m["max_penetration_mm"], m["jitter_rms"]))
     print("  %d steps, %.0f steps/s, %.1fx real time" % (m["steps"], m["steps_per_s"],
                                                           m["real_time_factor"]))
     return 0 if m.get("held", True) else 1

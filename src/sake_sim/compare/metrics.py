@@ -46,6 +46,12 @@ def slip_mm(relative_before, relative_after):
     return 1000.0 * distance(relative_before, relative_after)
 
 
+def rotation_deg(q0, q1):
+    """Angle of the rotation taking orientation q0 to q1 (quaternions x, y, z, w), degrees."""
+    dot = abs(sum(a * b for a, b in zip(q0, q1)))
+    return math.degrees(2.0 * math.acos(min(1.0, dot)))
+
+
 def pushed_mm(start, at_first_contact):
     """How far the object slid on the floor before the fingers closed on it, mm (x-y)."""
     return 1000.0 * distance(start[:2], at_first_contact[:2])

@@ -4,10 +4,10 @@ import math
 
 from sake_sim.compare import metrics as M
 
-SUMMARY_KEYS = ("slip_mm", "pushed_mm", "max_penetration_mm", "jitter_rms", "closing_time",
-                "real_time_factor", "steps_per_s")
+SUMMARY_KEYS = ("slip_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms",
+                "closing_time", "real_time_factor", "steps_per_s")
 CSV_KEYS = ("variant", "object", "seed", "engine", "held", "released", "lifted_mm", "slip_mm",
-            "slip_hold_mm", "pushed_mm", "max_penetration_mm", "jitter_rms", "closing_time",
+            "slip_hold_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms", "closing_time",
             "close_stalled", "final_closure", "joints_after_hold", "steps", "steps_per_s",
             "real_time_factor", "error")
 #: Filmstrip frames: (stage, fraction through that stage).
@@ -41,9 +41,9 @@ def groups(trials):
 
 
 def summary_markdown(trials):
-    lines = ["| variant | object | trials | held | slip (mm) | pushed (mm) | max pen. (mm) "
-             "| jitter (rad/s) | close (s) | x real time |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| variant | object | trials | held | slip (mm) | tilt (deg) | pushed (mm) "
+             "| max pen. (mm) | jitter (rad/s) | close (s) | x real time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for (variant, obj), ts in sorted(groups(trials).items()):
         a = M.aggregate(ts, SUMMARY_KEYS)
 
@@ -55,8 +55,8 @@ def summary_markdown(trials):
         held = "%d/%d" % (sum(1 for t in ts if t.get("held")), len(ts))
         if errors:
             held += " (%d diverged)" % errors
-        lines.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %.1f |" % (
-            variant, obj, len(ts), held, ms("slip_mm"), ms("pushed_mm", 2),
+        lines.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %.1f |" % (
+            variant, obj, len(ts), held, ms("slip_mm"), ms("tilt_deg"), ms("pushed_mm", 2),
             ms("max_penetration_mm", 2), ms("jitter_rms", 3), ms("closing_time", 2),
             a["real_time_factor"][0]))
     return "\n".join(lines) + "\n"
@@ -71,11 +71,13 @@ def plot_metrics(trials, path):
     variants = sorted({v for v, _ in g})
     objects = sorted({o for _, o in g})
     panels = (("success rate", None), ("slip_mm", "slip relative to palm (mm)"),
+              ("tilt_deg", "object rotation in the grasp (deg)"),
               ("max_penetration_mm", "largest penetration (mm)"),
               ("jitter_rms", "finger jitter while holding (rad/s RMS)"),
               ("pushed_mm", "pushed before contact (mm)"),
+              ("closing_time", "closing time (s)"),
               ("real_time_factor", "x real time (one core)"))
-    fig, axes = plt.subplots(2, 3, figsize=(15, 7.5))
+    fig, axes = plt.subplots(2, 4, figsize=(19, 7.5))
     width = 0.8 / max(len(variants), 1)
     for ax, (key, title) in zip(axes.flat, panels):
         for i, v in enumerate(variants):

@@ -80,7 +80,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
                 rec.sample(c, name, stage)
 
     wall0 = time.perf_counter()
-    start = b.object_pose(name)[0] if name else None
+    start, start_q = b.object_pose(name) if name else (None, None)
     c.driver.start(Goal.from_percent(100.0, 100.0), b.time, c.tendon)
     advance(0.3, "open")
     c.reports.clear()
@@ -113,8 +113,10 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     b.set_lift(LIFT_HEIGHT)
     advance(0.3, "shake")
     if name:
-        pos = b.object_pose(name)[0]
+        pos, quat = b.object_pose(name)
         m["slip_mm"] = M.slip_mm(rel0, in_palm_frame(b, pos))
+        # the palm only translates (lift), so world rotation is rotation in the grasp
+        m["tilt_deg"] = M.rotation_deg(start_q, quat)
         m["lifted_mm"] = 1000.0 * (pos[2] - start[2])
         palm = b.link_pose(names.PALM_LINK)[0]
         m["held"] = M.held(start, pos, LIFT_HEIGHT, palm[:2])
