@@ -19,13 +19,14 @@ from sake_sim.backends.base import PhysicsError
 from sake_sim.compare import report
 from sake_sim.compare.trial import run_trial
 from sake_sim.compare.variants import DEFAULT_OBJECTS, DEFAULT_VARIANTS, VARIANTS, resolve
+from sake_sim.gripper.params import PALM_CLEARANCE
 from sake_sim.scenes.objects import object_names
 
 
 def _one(task):
-    variant, options, obj, seed = task
+    variant, options, obj, seed, clearance = task
     try:
-        m, _ = run_trial(obj, seed=seed, **options)
+        m, _ = run_trial(obj, seed=seed, palm_clearance=clearance, **options)
     except PhysicsError as e:  # a diverged engine is a result, not a crash
         m = {"object": obj, "seed": seed, "engine": options.get("engine"), "held": False,
              "error": str(e)[:200]}
@@ -33,9 +34,10 @@ def _one(task):
     return m
 
 
-def run(variants, objects, seeds, jobs=1, progress=True):
+def run(variants, objects, seeds, jobs=1, progress=True, palm_clearance=PALM_CLEARANCE):
     """Runs every (variant, object, seed) trial; returns the list of metric dicts."""
-    tasks = [(v, opts, o, s) for v, opts in variants for o in objects for s in range(seeds)]
+    tasks = [(v, opts, o, s, palm_clearance) for v, opts in variants for o in objects
+             for s in range(seeds)]
     out = []
     bar = None
     if progress:
@@ -64,6 +66,8 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, default=3, help="trials per object and variant")
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
     ap.add_argument("--out", default="compare_out")
+    ap.add_argument("--palm-clearance", type=float, default=PALM_CLEARANCE,
+                    help="grasp height: palm face above the object's top, m (default %(default)s)")
     ap.add_argument("--no-pictures", action="store_true", help="skip plots and filmstrips")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
@@ -77,20 +81,25 @@ def main(argv=None):
         ap.error(str(e))
     if args.seeds < 1 or args.jobs < 1:
         ap.error("--seeds and --jobs must be at least 1")
+    if not 0.0 <= args.palm_clearance < 0.5:
+        ap.error("--palm-clearance must be in [0, 0.5) m")
     os.makedirs(args.out, exist_ok=True)
     t0 = time.perf_counter()
-    trials = run(variants, args.objects, args.seeds, args.jobs, progress=not args.quiet)
+    trials = run(variants, args.objects, args.seeds, args.jobs, progress=not args.quiet,
+                 palm_clearance=args.palm_clearance)
     wall = time.perf_counter() - t0
     report.write_csv(trials, os.path.join(args.out, "trials.csv"))
     table = report.summary_markdown(trials)
     with open(os.path.join(args.out, "summary.md"), "w") as f:
-        f.write("# sake_sim engine comparison\n\n%d trials in %.0f s with %d jobs.\n\n"
-                % (len(trials), wall, args.jobs))
+        f.write("# sake_sim engine comparison\n\n%d trials in %.0f s with %d jobs; palm %.0f mm "
+                "above the objects.\n\n" % (len(trials), wall, args.jobs,
+                                             1000 * args.palm_clearance))
         f.write(table)
     if not args.no_pictures:
         report.plot_metrics(trials, os.path.join(args.out, "metrics.png"))
         for name, opts in variants:  # one grasp per variant: first object, seed 0
-            _, rec = run_trial(args.objects[0], seed=0, record=True, **opts)
+            _, rec = run_trial(args.objects[0], seed=0, record=True,
+                               palm_clearance=args.palm_clearance, **opts)
             report.filmstrip(rec, args.objects[0],
                              os.path.join(args.out, "filmstrip_%s.png" % name),
                              "%s: %s, seed 0" % (name, args.objects[0]))

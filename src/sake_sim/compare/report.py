@@ -6,7 +6,7 @@ from sake_sim.compare import metrics as M
 
 SUMMARY_KEYS = ("slip_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms",
                 "closing_time", "real_time_factor", "steps_per_s")
-CSV_KEYS = ("variant", "object", "seed", "engine", "held", "released", "lifted_mm", "slip_mm",
+CSV_KEYS = ("variant", "object", "seed", "engine", "palm_clearance", "held", "released", "lifted_mm", "slip_mm",
             "slip_hold_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms", "closing_time",
             "close_stalled", "final_closure", "joints_after_hold", "steps", "steps_per_s",
             "real_time_factor", "error")
@@ -110,7 +110,7 @@ def filmstrip(rec, obj, path, label):
     from sake_sim.backends.bullet import PoseRenderer
     from sake_sim.scenes.objects import scene_for
 
-    renderer = PoseRenderer(scene_for(obj))
+    renderer = PoseRenderer(scene_for(obj, palm_clearance=rec.palm_clearance))
     tiles = []
     for stage, frac in FRAMES:
         rows = [r for r in rec.rows if r["stage"] == stage]

@@ -32,8 +32,9 @@ def in_palm_frame(backend, point):
 class Recorder:
     """Samples of time, joints, phases, sensors, object and palm, every RECORD_EVERY steps."""
 
-    def __init__(self):
+    def __init__(self, palm_clearance=P.PALM_CLEARANCE):
         self.rows = []
+        self.palm_clearance = palm_clearance  # the scene's, so a renderer can rebuild it
 
     def sample(self, c, obj, stage):
         b = c.backend
@@ -47,15 +48,19 @@ class Recorder:
 
 def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
               servo_form="standard", timestep=None, position_noise=0.01, effort=100.0,
-              record=False, **engine_options):
-    """Runs one trial; returns (metrics dict, Recorder or None)."""
+              palm_clearance=P.PALM_CLEARANCE, record=False, **engine_options):
+    """Runs one trial; returns (metrics dict, Recorder or None).
+
+    ``palm_clearance`` is the grasp height: the gap between the palm and the object's
+    top when the fingers close, m.
+    """
     b = backends.create(engine, timestep=timestep, **engine_options)
-    b.load(scene_for(obj, position_noise=position_noise))
+    b.load(scene_for(obj, position_noise=position_noise, palm_clearance=palm_clearance))
     b.reset(seed)
     c = GripperController(b, servo_form=servo_form, actuation=actuation)
-    rec = Recorder() if record else None
+    rec = Recorder(palm_clearance) if record else None
     m = {"object": obj, "engine": engine, "seed": seed, "actuation": actuation,
-         "timestep": b.timestep}
+         "timestep": b.timestep, "palm_clearance": palm_clearance}
     m.update({k: v for k, v in engine_options.items()})
     objs = [o.name for o in b.scene.objects]
     name = objs[0] if objs else None

@@ -56,14 +56,15 @@ YCB = {
 class Scene:
     """A floor, objects, and where the gripper hangs."""
 
-    def __init__(self, objects=(), position_noise=0.0, mount_height=None):
+    def __init__(self, objects=(), position_noise=0.0, mount_height=None,
+                 palm_clearance=P.PALM_CLEARANCE):
         self.objects = list(objects)
         self.position_noise = position_noise  # m, max |offset| in x and y per seed
         # With nothing to grasp, hang high enough that the closed fingers clear the floor.
         tallest = max([o.height for o in self.objects] or [FINGER_REACH])
-        #: World z of the lift's zero: palm face PALM_CLEARANCE above the tallest object.
+        #: World z of the lift's zero: the palm face palm_clearance above the tallest object.
         self.mount_height = (mount_height if mount_height is not None
-                             else tallest + P.PALM_CLEARANCE + PALM_DEPTH)
+                             else tallest + palm_clearance + PALM_DEPTH)
 
     def placements(self, seed):
         """World (x, y, z) of each object's centre for a seed (seed 0 = no offset)."""
@@ -82,13 +83,16 @@ def object_names():
     return sorted(YCB)
 
 
-def scene_for(name, position_noise=0.0):
+def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE):
     """The scene named on the command line: a YCB object, ``empty``, or a URDF path."""
+    if not (0.0 <= palm_clearance < 0.5):
+        raise ValueError("palm clearance must be in [0, 0.5) m, got %r" % (palm_clearance,))
     if name in (None, "", "empty", "none"):
         return Scene([], position_noise)
     if name in YCB:
-        return Scene([YCB[name]], position_noise)
+        return Scene([YCB[name]], position_noise, palm_clearance=palm_clearance)
     if name.endswith(".urdf"):
-        return Scene([ObjectSpec(name.rsplit("/", 1)[-1][:-5], "urdf", urdf=name)], position_noise)
+        return Scene([ObjectSpec(name.rsplit("/", 1)[-1][:-5], "urdf", urdf=name)], position_noise,
+                     palm_clearance=palm_clearance)
     raise ValueError("unknown object %r; choose one of: %s, empty, or a path to a .urdf"
                      % (name, ", ".join(object_names())))
