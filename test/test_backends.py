@@ -11,7 +11,7 @@ from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.objects import YCB, scene_for
 
 ENGINES = backends.ENGINES
 
@@ -87,7 +87,7 @@ def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
     b = backends.create(engine)
     b.load(scene_for("foam_brick"))
     sensor = names.SENSORS[0]  # base link of finger 1; the open finger's face looks down
-    half = 0.5 * 0.05  # the brick's half height (z), m
+    half = 0.5 * YCB["foam_brick"].size[2]  # the brick's half height, m
     for gap, fires in ((0.003, True), (0.02, False)):
         px, py, pz = _face_point(b, sensor, gap)
         b.set_object_pose("foam_brick", (px, py, pz - half))
