@@ -36,6 +36,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Outcome
 from sake_sim.model import names
+from sake_sim.pacing import Pacer
 from sake_sim.ros import interface
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
@@ -177,7 +178,7 @@ class SimNode:
             raise ValueError("~clock_rate must be positive, got %r" % self.clock_rate)
         if engine not in backends.ENGINES:
             raise ValueError("unknown engine %r; valid: %s" % (engine, ", ".join(backends.ENGINES)))
-        if not math.isfinite(self.rate) or self.rate < 0:
+        if not (math.isfinite(self.rate) and self.rate >= 0):
             raise ValueError("~real_time_factor must be >= 0 (0 = unpaced), got %r" % self.rate)
         scene = objects.scene_for(obj)
         rules = "noetic" if self.interface == "noetic" else "driver"
@@ -256,9 +257,7 @@ class SimNode:
         js_every = max(1, int(round(1.0 / (rate * dt))))
         diag_every = max(1, int(round(DIAGNOSTICS_PERIOD / dt)))
         clock_every = max(1, int(round(1.0 / (self.clock_rate * dt))))
-        wall0 = time.monotonic()
-        sim0 = self.sim.time
-        behind_warned = 0.0
+        pacer = Pacer(self.rate, self.sim.time, warn=lambda text: rospy.logwarn("sake_sim: " + text))
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
             try:
@@ -284,14 +283,7 @@ class SimNode:
                     if rospy.is_shutdown() or self._stop.is_set():
                         return
                     raise
-            if self.rate > 0:
-                ahead = (self.sim.time - sim0) / self.rate - (time.monotonic() - wall0)
-                if ahead > 0:
-                    time.sleep(ahead)
-                elif ahead < -0.5 and time.monotonic() - behind_warned > 10.0:
-                    behind_warned = time.monotonic()
-                    rospy.logwarn("sake_sim: simulation is %.1f s behind real time "
-                                  "(the engine is slower than %.2fx real time)", -ahead, self.rate)
+            pacer.after_step(self.sim.time)
 
     def publish_states(self, stamp):
         msg = JointState()
