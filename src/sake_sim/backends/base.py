@@ -89,7 +89,12 @@ class Backend(abc.ABC):
 
     @abc.abstractmethod
     def set_position_targets(self, positions, max_torques):
-        """The engine's own position servo for each joint (the comparison's baseline)."""
+        """The engine's own position servo for each joint (the comparison's baseline).
+
+        Springs while it runs: DART keeps its native springs; pybullet cannot add a
+        torque to a joint under its position motor, so Bullet's springs are off in
+        this mode. They are at most ~0.05 N m against a servo limit of >= 0.3 N m.
+        """
 
     @abc.abstractmethod
     def proximity_distances(self):
