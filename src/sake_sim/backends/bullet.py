@@ -110,7 +110,6 @@ class BulletBackend(Backend):
             p.resetBasePositionAndOrientation(body, xyz, (0, 0, 0, 1))
             p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
         self._torques = [0.0] * 4
-        self._efforts = (0.0,) * 4
         self._steps = 0
         self._read_state()
 

@@ -145,7 +145,6 @@ class DartBackend(Backend):
         self._ray_option = dart.collision.RaycastOption()
         self._ray_option.mSortByClosest = True
         self._ray_result = dart.collision.RaycastResult()
-        self._body_names = {}
         self.reset(0)
 
     def _static_box(self, name, size, centre, friction):
