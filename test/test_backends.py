@@ -59,18 +59,23 @@ def test_springs_open_a_released_gripper(engine):
 
 
 def test_hard_close_without_object_closes_until_the_tips_meet(engine):
+    """The close runs until the fingers stop on each other, tips curled together.
+    With box fingers and four force-limited motors the final pose is not unique:
+    DART ends symmetric (tip ends ~5 mm apart), Bullet with one finger pushed
+    back by the other (~5 cm apart); both from 28 cm open."""
     b, c = make(engine)
     gap_open = tip_gap(b)
     r = command(c, 0.0, 100.0, 2.5)
-    assert r is not None
+    assert r is not None and r.stalled  # stopped on the fingers, not on a timeout
     assert c.tendon > 0.7 * P.CLOSURE_MAX
-    assert tip_gap(b) < 0.03 < gap_open  # the fingertips meet (box faces ~2 cm thick)
+    assert min(b.joint_positions()[1::2]) > 1.5  # both tips curled
+    assert tip_gap(b) < 0.06 < 0.25 < gap_open  # the fingertips come together
 
 
 def test_sensors_stay_quiet_in_free_space_and_on_the_gripper_itself(engine):
     b, c = make(engine)
     c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
-    for _ in range(2500):  # through the whole close, fingers touching each other at the end
+    for _ in range(int(round(2.5 / c.period))):  # the whole close, fingers touching at the end
         c.step()
         assert all(math.isinf(d) for d in b.proximity_distances())
 
@@ -126,9 +131,9 @@ def test_same_seed_same_trajectory(engine):
         c = GripperController(b)
         c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
         traj = []
-        for i in range(1500):
+        for i in range(150):  # 1.5 s
             c.step()
-            if i % 100 == 0:
+            if i % 10 == 0:
                 traj.append(b.joint_positions() + b.object_pose("tennis_ball")[0])
         runs.append(traj)
         b.close()
@@ -183,15 +188,43 @@ def test_divergence_raises_a_typed_error(engine):
 
 def test_engine_position_servo_for_the_baseline(engine):
     b, c = make(engine)
-    for _ in range(100):  # torques first, resting on the open stop (DART's servo quirk)
-        b.set_joint_torques((0.0,) * 4)
-        b.step()
+    b.step(100)  # resting on the open stop first (DART skips its servo on a stop)
     targets = (0.8, 0.4, 0.8, 0.4)
-    for _ in range(1500):
-        b.set_position_targets(targets, (1.0,) * 4)
-        b.step()
+    b.set_position_targets(targets, (1.0,) * 4)  # re-aimed at every step call
+    for _ in range(150):
+        b.step(10)
     for q, t in zip(b.joint_positions(), targets):
         assert q == pytest.approx(t, abs=0.05)
+
+
+def test_commands_hold_over_a_multi_step_call(engine):
+    """step(n) is n physics steps on held commands: the same motion as n step(1) calls."""
+    finals = []
+    for n in (1, 10):
+        b, _ = make(engine)
+        b.set_joint_motors((1.0, 0.5, 1.0, 0.5), (0.2,) * 4)
+        b.set_joint_torques((0.01, 0.0, 0.01, 0.0))
+        for _ in range(300 // n):
+            b.step(n)
+        finals.append(b.joint_positions())
+        b.close()
+    assert finals[0][0] > 0.2  # it moved
+    for a, c in zip(*finals):
+        assert a == pytest.approx(c, abs=0.01)
+
+
+@pytest.mark.parametrize("n", (1, 10))
+def test_a_motor_yields_only_above_its_torque_limit(engine, n):
+    """A motor holding still gives at most its limit, however many steps a call makes."""
+    b, _ = make(engine)
+    b.set_joint_motors((0.0,) * 4, (0.2,) * 4)
+    b.set_joint_torques((0.3, 0.0, 0.15, 0.0))  # base 1 pushed past the limit, base 2 not
+    for _ in range(100 // n):
+        b.step(n)
+    q = b.joint_positions()
+    assert q[0] > 0.1  # 0.3 N m - spring preload 0.04 > 0.2: it closes
+    assert q[2] < 0.005  # 0.15 N m < 0.2 N m: held
+    b.close()
 
 
 def test_lift_moves_the_palm(engine):

@@ -52,8 +52,8 @@ def test_loads_and_steps_without_nan_or_limit_violation(engine):
     c = GripperController(b)
     rng = random.Random(1)
     worst = 0.0
-    for i in range(4000):
-        if i % 300 == 0:
+    for i in range(int(round(4.0 / c.period))):
+        if i % 30 == 0:  # a new goal every 0.3 s
             goal = Goal.from_percent(rng.uniform(0, 100), rng.choice([0, 20, 50, 100]))
             c.driver.start(goal, b.time, c.tendon)
         c.step()
@@ -64,9 +64,11 @@ def test_loads_and_steps_without_nan_or_limit_violation(engine):
     b.close()
 
 
-def test_servo_gains_are_stable_on_the_fingers_smallest_inertia():
-    """The explicit servo law needs dt*KD/I and dt^2*KP/I well inside their bounds for
-    every eigen-inertia of a finger's mass matrix (measured here with pybullet)."""
+def test_motor_model_and_gains_hold_on_the_fingers_smallest_inertia():
+    """Checks the servo model's assumptions against every eigen-inertia of a finger's
+    mass matrix (measured here with pybullet): the motor reaches its speed within a
+    physics step (velocity source), the position loop is stable at the control
+    period, and the spring torque held over a period (Bullet) stays well resolved."""
     import numpy as np
     b = backends.create("bullet")
     b.load(scene_for("empty"))
@@ -79,7 +81,10 @@ def test_servo_gains_are_stable_on_the_fingers_smallest_inertia():
         M = np.array(p.calculateMassMatrix(g, [0.0] + [q] * 4))[np.ix_(idx, idx)]
         worst = max(worst, max(np.linalg.eigvals(np.linalg.inv(M)).real))
     assert 1.0 / worst == pytest.approx(P.FINGER_MIN_INERTIA, rel=0.05)
-    dt = P.PHYSICS_TIMESTEP
-    assert dt * P.SERVO_KD * worst < 1.0
-    assert dt * dt * P.SERVO_KP * worst < 0.5
+    b_motor, T = P.JOINT_MOTOR_DAMPING, P.CONTROL_PERIOD
+    assert P.PHYSICS_TIMESTEP * b_motor * worst > 10.0  # motor time constant << one step
+    assert T * P.SERVO_KP / b_motor < 1.0  # discrete position loop, bound 2
+    assert P.SERVO_KD < b_motor
+    stiffest = max(P.BASE_SPRING_RATE, P.TIP_SPRING_RATE)
+    assert math.sqrt(stiffest * worst) * T < 0.5  # spring torque held for a period
     b.close()

@@ -74,3 +74,17 @@ def test_literal_saturates_too():
 def test_unknown_form_is_rejected():
     with pytest.raises(ValueError):
         ServoLaw(1, "fancy")
+
+
+def test_motor_command_is_a_velocity_source_with_the_stall_torque_as_limit():
+    from sake_sim.gripper import params as P
+    from sake_sim.gripper.servo import motor_command
+    speed, limit = motor_command(1.0)  # 1 N m of stall torque worth of PWM
+    assert speed == pytest.approx(1.0 / P.JOINT_MOTOR_DAMPING)
+    assert limit == pytest.approx(1.0)
+    speed, limit = motor_command(-0.5)
+    assert speed < 0 and limit == pytest.approx(0.5)
+    # at zero PWM the motor still holds with the gears' back-drive friction
+    assert motor_command(0.0) == (0.0, P.SERVO_BACKDRIVE_FRICTION)
+    # the motor's no-load speed at full PWM is the model's, ~6.7 rad/s at a joint
+    assert motor_command(P.JOINT_STALL_TORQUE)[0] == pytest.approx(P.JOINT_NO_LOAD_SPEED)

@@ -28,7 +28,7 @@
     <origin xyz="0.072569 0.03 0" rpy="-1.5708 0 1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.3188" velocity="3.67"/>
-    <dynamics damping="0.002" friction="0"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L1_1">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -48,7 +48,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.3188" velocity="3.67"/>
-    <dynamics damping="0.002" friction="0"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L2_1">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -68,7 +68,7 @@
     <origin xyz="0.072569 -0.03 0" rpy="1.5708 0 -1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.3188" velocity="3.67"/>
-    <dynamics damping="0.002" friction="0"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L1_2">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -88,7 +88,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.3188" velocity="3.67"/>
-    <dynamics damping="0.002" friction="0"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L2_2">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>

@@ -94,12 +94,16 @@ class SimGripper:
                 self._calibration.set()
 
     # measured quantities, SI
+    def sim_time(self):
+        with self.lock:
+            return self.backend.time
+
     def closure(self):
         return C.tendon_closure(self.backend.joint_positions())
 
 
 class Simulation:
-    """Grippers stepping together in lock-step simulated time."""
+    """Grippers stepping together in lock-step simulated time, one control period a step."""
 
     def __init__(self, grippers, engine="bullet", scene=None, interface="driver", gui=False,
                  servo_form="standard", timestep=None, calibration_duration=None):
@@ -109,7 +113,8 @@ class Simulation:
             b.load(scene)
             self.grippers[name] = SimGripper(name, ids, b, interface, servo_form,
                                              calibration_duration)
-        self.timestep = next(iter(self.grippers.values())).backend.timestep
+        #: Simulated seconds per step(): one control period (a whole number of physics steps).
+        self.period = next(iter(self.grippers.values())).controller.period
 
     @property
     def time(self):
@@ -120,7 +125,7 @@ class Simulation:
             g.step()
 
     def run(self, seconds):
-        for _ in range(int(round(seconds / self.timestep))):
+        for _ in range(int(round(seconds / self.period))):
             self.step()
 
     def close(self):

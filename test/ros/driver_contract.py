@@ -84,7 +84,10 @@ class DriverContract(unittest.TestCase):
         self.send(100.0, 100.0)
         state, res = self.send(0.0, 20.0)  # soft close
         self.assertEqual(state, GoalStatus.SUCCEEDED)
-        self.assertGreater(min(self.joints.fingers()), 0.5)
+        self.assertLess(res.position, 50.0)
+        q = self.joints.fingers()  # each finger closed (at 20 % the curled tips may push
+        self.assertGreater(q[0] + q[1], 1.5)  # the weak bases back: DART ends ~0.2 rad
+        self.assertGreater(q[2] + q[3], 1.5)  # base, 1.9 rad tip)
         self.assertLessEqual(res.effort, 20.0 + 1.0)  # squeezes with at most its 20 %
 
     def test_05_position_mode_in_free_space(self):

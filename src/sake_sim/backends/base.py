@@ -3,6 +3,10 @@
 Only ``bullet.py`` imports pybullet and only ``dart.py`` imports dartpy. Joint
 vectors are always the four finger joints in :data:`sake_sim.model.names.FINGER_JOINTS`
 order (base 1, tip 1, base 2, tip 2), SI units.
+
+Commands (motors, torques, the lift) are held until changed: ``step(n)``
+advances n physics steps on them, so a controller running at a lower rate than
+the physics pays the engine's per-call costs once per control period.
 """
 import abc
 import math
@@ -47,6 +51,8 @@ class Backend(abc.ABC):
             raise ValueError("timestep must be positive, got %r" % (timestep,))
         self.timestep = timestep
         self.urdf_path = build_urdf.ON_LIFT_URDF
+        self._position_targets = None
+        self._lift_target = (0.0, 0.0)
 
     # --- life cycle ---------------------------------------------------------
     @abc.abstractmethod
@@ -58,8 +64,8 @@ class Backend(abc.ABC):
         """Back to the scene's initial state, objects placed with ``seed``'s offsets."""
 
     @abc.abstractmethod
-    def step(self):
-        """Advances one time step; raises PhysicsError on divergence."""
+    def step(self, n=1):
+        """Advances ``n`` time steps holding every command; raises PhysicsError on divergence."""
 
     @abc.abstractmethod
     def close(self):
@@ -83,18 +89,39 @@ class Backend(abc.ABC):
     def joint_efforts(self):
         """Torques applied at the finger joints by the actuator last step, N m."""
 
+    def set_joint_motors(self, velocities, max_torques):
+        """Each joint's motor drives it toward ``velocities`` (rad/s) with at most
+        ``max_torques`` (N m, >= 0); 0 leaves the joint free. Solved by the engine's
+        constraint solver, so it is stable on any inertia. Held until changed."""
+        self._position_targets = None
+        self._command_motors(velocities, max_torques)
+
+    @abc.abstractmethod
+    def _command_motors(self, velocities, max_torques):
+        """The engine's velocity motors (see set_joint_motors)."""
+
     @abc.abstractmethod
     def set_joint_torques(self, torques):
-        """Actuator torques for the next step, N m; the springs and damping act on top."""
+        """Extra joint torques, N m, on top of the springs and the motors; held until changed."""
 
-    @abc.abstractmethod
     def set_position_targets(self, positions, max_torques):
-        """The engine's own position servo for each joint (the comparison's baseline).
+        """A position servo on the motors: at every ``step`` call each joint is driven
+        toward its target (clipped to the limits) at (target - q) / tau_s
+        (POSITION_SERVO_TIME_CONSTANT), at most the velocity limit, with at most
+        ``max_torques``. The comparison's engine-servo baseline uses it."""
+        self._position_targets = ([min(max(t, P.JOINT_LOWER), P.JOINT_UPPER) for t in positions],
+                                  [abs(f) for f in max_torques])
+        self._aim_position_servo()
 
-        Springs while it runs: DART keeps its native springs; pybullet cannot add a
-        torque to a joint under its position motor, so Bullet's springs are off in
-        this mode. They are at most ~0.05 N m against a servo limit of >= 0.3 N m.
-        """
+    def _aim_position_servo(self):
+        """Engines call this at the start of every step() call."""
+        if self._position_targets is None:
+            return
+        targets, limits = self._position_targets
+        v_max, tc = P.JOINT_VELOCITY_LIMIT, P.POSITION_SERVO_TIME_CONSTANT
+        velocities = [max(-v_max, min(v_max, (t - q) / tc))
+                      for t, q in zip(targets, self.joint_positions())]
+        self._command_motors(velocities, limits)
 
     @abc.abstractmethod
     def proximity_distances(self):
@@ -105,9 +132,16 @@ class Backend(abc.ABC):
     def contacts(self):
         """Contacts between gripper links and objects (list of Contact)."""
 
-    @abc.abstractmethod
-    def set_lift(self, height):
-        """Target of the lift axis, m above its start (the engine's servo moves it)."""
+    def set_lift(self, height, velocity=0.0):
+        """Target of the lift axis, m above its start, and its speed there (feed-forward),
+        m/s. The lift's velocity motor tracks it (lift_velocity)."""
+        self._lift_target = (min(max(height, P.LIFT_LOWER), P.LIFT_UPPER), velocity)
+
+    def lift_velocity(self, position):
+        """Speed command of the lift motor at ``position`` toward its target, m/s."""
+        height, velocity = self._lift_target
+        v = velocity + (height - position) / P.POSITION_SERVO_TIME_CONSTANT
+        return max(-P.LIFT_SPEED, min(P.LIFT_SPEED, v))
 
     @abc.abstractmethod
     def lift_position(self):
@@ -130,14 +164,14 @@ class Backend(abc.ABC):
     def check_finite(self, positions, velocities):
         """Raises PhysicsError on NaN, infinities or exploding joint speeds (every step)."""
         total = sum(positions)
-        fastest = max(velocities, key=abs)
+        limit = P.DIVERGENCE_VELOCITY
         # NaN fails every comparison, and an infinity makes the sum one.
-        if not (-_HUGE < total < _HUGE and -P.DIVERGENCE_VELOCITY <= fastest
-                <= P.DIVERGENCE_VELOCITY):
+        if not (-_HUGE < total < _HUGE and max(velocities) <= limit
+                and min(velocities) >= -limit):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
                                % (self.name, self.time, positions, velocities))
 
 
-def spring_torque(q, qd, rate):
-    """Torsion spring with preload toward the open stop plus viscous damping, N m."""
-    return -rate * (q - P.SPRING_REST_ANGLE) - P.SPRING_PRELOAD - P.JOINT_DAMPING * qd
+def spring_torque(q, rate):
+    """Torsion spring with preload toward the open stop, N m."""
+    return -rate * (q - P.SPRING_REST_ANGLE) - P.SPRING_PRELOAD

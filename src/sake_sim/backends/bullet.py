@@ -1,10 +1,21 @@
 """Bullet backend (pybullet). The only module that imports pybullet.
 
-Bullet knowledge kept here: pybullet has no joint springs, so the springs and
-damping are added to the actuator torque every step (TORQUE_CONTROL lasts one
-step, after the default velocity motors are switched off); the proximity rays
-are cast in the sensor links' frames in one ``rayTestBatch`` and see only
-collision group 1 (objects and floor), never the gripper (group 2).
+Bullet knowledge kept here:
+
+* The constraint solver is the exact MLCP one (Dantzig, as DART's) rather than
+  pybullet's default sequential impulses: on the grasp trials it was 20-35 %
+  faster at equal or better grasps and let a held object rest
+  (``solver="si"`` keeps the default, for the comparison).
+* pybullet has no joint springs: the spring torques go in with TORQUE_CONTROL,
+  which acts on top of the joint's velocity motor but lasts one
+  ``stepSimulation`` call. ``step(n)`` makes that one call with
+  ``numSubSteps = n`` (fixedTimeStep n dt), which holds the torques over the n
+  substeps (checked equal to n single calls). Motor forces, though, become
+  impulses over the whole call applied at every substep, so they are sent
+  divided by n. pybullet's joint damping is added once per call, so it stays off.
+* The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
+  per sensor, and see only collision group 1 (objects and floor), never the
+  gripper (group 2).
 """
 import math
 import os
@@ -21,13 +32,24 @@ from sake_sim.model import names, sensors
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2
 _ALL = 0xFFFF
+SOLVERS = ("dantzig", "si")
+#: Constraint regularisation for the Dantzig solver. CHOSEN on the soup-can,
+#: coffee-can and cracker-box trials: 0 left the held soup can rocking (0.2 rad/s
+#: RMS at the joints); 1e-6 and 1e-5 hold it still with < 0.03 mm penetration,
+#: 1e-5 with the least slip of the box (0.5 mm).
+_DANTZIG_CFM = 1e-5
 
 
 class BulletBackend(Backend):
     name = "bullet"
 
-    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver_iterations=None):
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="dantzig",
+                 solver_iterations=None):
         super().__init__(timestep)
+        if solver not in SOLVERS:
+            raise ValueError("unknown Bullet solver %r; choose one of: %s"
+                             % (solver, ", ".join(SOLVERS)))
+        self.solver = solver
         if gui and not os.environ.get("DISPLAY"):
             # pybullet's GUI calls exit() when it cannot reach an X server.
             raise ValueError("gui needs a display, and DISPLAY is not set; run headless "
@@ -43,6 +65,9 @@ class BulletBackend(Backend):
         p.resetSimulation()
         p.setTimeStep(self.timestep)
         p.setGravity(0, 0, P.GRAVITY)
+        if self.solver == "dantzig":
+            p.setPhysicsEngineParameter(constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG,
+                                        globalCFM=_DANTZIG_CFM)
         if self._solver_iterations:
             p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
         p.setAdditionalSearchPath(pybullet_data.getDataPath())
@@ -60,14 +85,13 @@ class BulletBackend(Backend):
         self._link_names = {i: n for n, i in links.items()}
         self._joints = [index[j] for j in names.FINGER_JOINTS]
         self._lift = index[names.LIFT_JOINT]
+        self._state_joints = self._joints + [self._lift]  # one getJointStates call
         self._rates = [P.BASE_SPRING_RATE if s == "base" else P.TIP_SPRING_RATE
                        for _ in names.FINGERS for s in names.SEGMENTS]
         for j in range(-1, p.getNumJoints(g)):
             p.setCollisionFilterGroupMask(g, j, _GRIPPER_GROUP, _ALL)
             p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0,
                              linearDamping=0.0, angularDamping=0.0)
-        # Switch the default velocity motors off so TORQUE_CONTROL acts.
-        p.setJointMotorControlArray(g, self._joints, p.VELOCITY_CONTROL, forces=[0.0] * 4)
         # One batch of rays per sensor link, in that link's frame (sake_sim.model.sensors).
         self._rays = [([a for a, _ in rays], [b for _, b in rays], links[sensor])
                       for sensor, rays in zip(names.SENSORS, sensors.ray_segments())]
@@ -104,12 +128,15 @@ class BulletBackend(Backend):
         for q_index in self._joints:
             p.resetJointState(self._gripper, q_index, 0.0, 0.0)
         p.resetJointState(self._gripper, self._lift, 0.0, 0.0)
-        self._lift_target = 0.0
-        self._apply_lift()
         for (name, body), xyz in zip(self._objects.items(), self.scene.placements(seed)):
             p.resetBasePositionAndOrientation(body, xyz, (0, 0, 0, 1))
             p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
         self._torques = [0.0] * 4
+        self._position_targets = None
+        self._substeps = None  # step() sets the engine's substeps on its first call
+        self._command_motors((0.0,) * 4, (0.0,) * 4)
+        self.set_lift(0.0)
+        self._lift_speed = None
         self._steps = 0
         self._read_state()
 
@@ -122,25 +149,40 @@ class BulletBackend(Backend):
     def time(self):
         return self._steps * self.timestep
 
-    def step(self):
+    def step(self, n=1):
         # The hot path calls pybullet's functions directly: BulletClient's __getattr__
         # builds a partial on every call (~1 us each).
         cid = self._p._client
-        if self._torques is not None:
-            q, qd, rates = self._q, self._qd, self._rates
-            total = [t + spring_torque(q[i], qd[i], rates[i]) for i, t in enumerate(self._torques)]
-            pybullet.setJointMotorControlArray(self._gripper, self._joints, pybullet.TORQUE_CONTROL,
-                                               forces=total, physicsClientId=cid)
+        g = self._gripper
+        if n != self._substeps:
+            self._substeps = n
+            pybullet.setPhysicsEngineParameter(fixedTimeStep=n * self.timestep, numSubSteps=n,
+                                               physicsClientId=cid)
+            self._send_motors()
+            self._lift_speed = None
+        self._aim_position_servo()
+        q, rates, extra = self._q, self._rates, self._torques
+        springs = [extra[i] + spring_torque(q[i], rates[i]) for i in range(4)]
+        pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
+                                           forces=springs, physicsClientId=cid)
+        speed = self.lift_velocity(self._lift_q)
+        if speed != self._lift_speed:
+            self._lift_speed = speed
+            pybullet.setJointMotorControl2(g, self._lift, pybullet.VELOCITY_CONTROL,
+                                           targetVelocity=speed, force=P.LIFT_FORCE / n,
+                                           physicsClientId=cid)
         pybullet.stepSimulation(physicsClientId=cid)
-        self._steps += 1
+        self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
 
     def _read_state(self):
-        states = pybullet.getJointStates(self._gripper, self._joints,
-                                         physicsClientId=self._p._client)
-        self._q = (states[0][0], states[1][0], states[2][0], states[3][0])
-        self._qd = (states[0][1], states[1][1], states[2][1], states[3][1])
+        s = pybullet.getJointStates(self._gripper, self._state_joints,
+                                    physicsClientId=self._p._client)
+        self._q = (s[0][0], s[1][0], s[2][0], s[3][0])
+        self._qd = (s[0][1], s[1][1], s[2][1], s[3][1])
+        self._efforts = (s[0][3], s[1][3], s[2][3], s[3][3])
+        self._lift_q = s[4][0]
 
     # --- gripper ------------------------------------------------------------
     def joint_positions(self):
@@ -150,18 +192,25 @@ class BulletBackend(Backend):
         return self._qd
 
     def joint_efforts(self):
-        return tuple(self._torques)
+        return self._efforts
 
     def set_joint_torques(self, torques):
-        if self._torques is None:  # leaving the engine's position servo
-            self._p.setJointMotorControlArray(self._gripper, self._joints,
-                                              self._p.VELOCITY_CONTROL, forces=[0.0] * 4)
         self._torques = list(torques)
 
-    def set_position_targets(self, positions, max_torques):
-        self._torques = None
-        self._p.setJointMotorControlArray(self._gripper, self._joints, self._p.POSITION_CONTROL,
-                                          targetPositions=list(positions), forces=list(max_torques))
+    def _command_motors(self, velocities, max_torques):
+        self._motors = (list(velocities), list(max_torques))
+        self._send_motors()
+
+    def _send_motors(self):
+        # pybullet turns a motor's force into an impulse over the whole step call,
+        # then applies that impulse at every substep: divide by the substeps (without
+        # this, a 0.02 N m friction held a spring of 0.04 N m at 10 substeps).
+        velocities, limits = self._motors
+        share = 1.0 / (self._substeps or 1)
+        pybullet.setJointMotorControlArray(self._gripper, self._joints, pybullet.VELOCITY_CONTROL,
+                                           targetVelocities=velocities,
+                                           forces=[f * share for f in limits],
+                                           physicsClientId=self._p._client)
 
     def proximity_distances(self):
         # rayTestBatch takes one parent link per call: one call per sensor link.
@@ -184,17 +233,8 @@ class BulletBackend(Backend):
                                    max(-c[8], 0.0), c[9]))
         return out
 
-    def set_lift(self, height):
-        self._lift_target = min(max(height, P.LIFT_LOWER), P.LIFT_UPPER)
-        self._apply_lift()
-
-    def _apply_lift(self):
-        self._p.setJointMotorControl2(self._gripper, self._lift, self._p.POSITION_CONTROL,
-                                      targetPosition=self._lift_target, force=P.LIFT_FORCE,
-                                      maxVelocity=P.LIFT_SPEED)
-
     def lift_position(self):
-        return self._p.getJointState(self._gripper, self._lift)[0]
+        return self._lift_q
 
     def link_pose(self, link):
         i = self._links[link]

@@ -7,7 +7,13 @@ into the rest position: -k (q - r) - p = -k (q - (r - p / k))); the default
 FCL collision detector gives poor contacts and no ray casts, so Bullet's
 collision detector is the default here, and the proximity rays use its
 ``CollisionGroup.raycast`` against a group holding the objects and floor
-only; ``Contact.force`` reads 0, so contacts report no normal force.
+only; ``Contact.force`` reads 0, so contacts report no normal force. The
+finger joints' velocity motors are DART's SERVO actuator; ``World.step(False)``
+keeps commands and external forces between steps. DART's joint constraint
+skips the servo while a joint sits on (or a hair past) a limit, so a motor
+driving a joint off its stop would never move it: that stop is lifted while
+the joint's motor drives it off (faster than a creep), until it is well inside. The velocity limits are lifted for the same
+reason (see load).
 """
 import math
 
@@ -19,9 +25,15 @@ from sake_sim.gripper import params as P
 from sake_sim.model import names, sensors
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
-#: Time constant of the velocity servos that emulate position control (lift and
-#: baseline), s. CHOSEN: fast against a 1 s move, slow against the 1 ms step.
-_SERVO_TIME_CONSTANT = 0.02
+#: A joint closer than this to a stop counts as sitting on it, rad (solver slop).
+_ON_STOP = 1e-6
+#: A motor commanded off a stop faster than this lifts that stop until the joint
+#: is back inside, rad/s. CHOSEN: above the controller's creep commands, so a
+#: joint held on its stop by its spring does not flap between the two states.
+_LEAVING_SPEED = 0.05
+#: ... inside by this much, rad: DART still skipped the servo a hair inside a stop
+#: (a tip driven off it at 0.5 rad/s one step at a time never left). CHOSEN.
+_INSIDE = 0.01
 
 
 def _detector(name):
@@ -101,15 +113,30 @@ class DartBackend(Backend):
         self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
         dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
+        self._lift_dof = dof_names.index(names.LIFT_JOINT)
+        self._command_dofs = [self._lift_dof] + self._dof_index  # one setCommands per step
         for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
             rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
-            j.setActuatorType(dart.dynamics.ActuatorType.FORCE)
+            j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
             j.setLimitEnforcement(True)
             j.setSpringStiffness(0, rate)
             j.setRestPosition(0, P.SPRING_REST_ANGLE - P.SPRING_PRELOAD / rate)
             j.setDampingCoefficient(0, P.JOINT_DAMPING)
-            j.setForceLowerLimit(0, -1e3)
-            j.setForceUpperLimit(0, 1e3)
+            # DART's joint constraint checks the velocity limit before the servo: a
+            # finger flung past the URDF's 3.67 rad/s (a squeezed object letting go)
+            # stayed pinned at the limit with its servo skipped. The motors set the
+            # speeds; divergence is caught by check_finite.
+            j.setVelocityLowerLimit(0, -P.DIVERGENCE_VELOCITY)
+            j.setVelocityUpperLimit(0, P.DIVERGENCE_VELOCITY)
+        # Extra joint torques act as equal and opposite torques on the joint's child
+        # and parent links about its axis (a SERVO joint takes no joint force); the
+        # axis is fixed in both links' frames.
+        self._torque_axes = []
+        for j in self._finger_joints:
+            axis = np.asarray(j.getAxis(), dtype=float)
+            self._torque_axes.append(
+                (j.getChildBodyNode(), j.getTransformFromChildBodyNode().rotation() @ axis,
+                 j.getParentBodyNode(), j.getTransformFromParentBodyNode().rotation() @ axis))
         # The lift is velocity-driven (prescribed, not a force-limited servo): with the
         # SERVO actuator, DART's LCP let the palm sink at full lift speed whenever
         # the fingers pressed on their joint limits (seen in a hard close).
@@ -142,8 +169,8 @@ class DartBackend(Backend):
             sk = self._make_object(spec)
             self._objects[spec.name] = sk
             self._sensed.addShapeFramesOf(sk.getBodyNode(0))
-        self._ray_option = dart.collision.RaycastOption()
-        self._ray_option.mSortByClosest = True
+        self._rays_per_sensor = len(sensors.ray_segments()[0])
+        self._ray_option = dart.collision.RaycastOption()  # closest hit only (the default)
         self._ray_result = dart.collision.RaycastResult()
         self.reset(0)
 
@@ -203,12 +230,18 @@ class DartBackend(Backend):
         g.setPositions(np.zeros(g.getNumDofs()))
         g.setVelocities(np.zeros(g.getNumDofs()))
         g.resetCommands()
-        self._lift_target = 0.0
+        g.clearExternalForces()
         for (name, sk), xyz in zip(self._objects.items(), self.scene.placements(seed)):
             self.set_object_pose(name, xyz)
         self._world.setTime(0.0)
         self._torques = [0.0] * 4
-        self._servo = None  # (targets, max torques) while the engine servo is in use
+        self._position_targets = None
+        self._motor_limits = None
+        self._limits_on = [True] * 4
+        for j in self._finger_joints:
+            j.setLimitEnforcement(True)
+        self._command_motors((0.0,) * 4, (0.0,) * 4)
+        self.set_lift(0.0)
         self._read_state()
 
     def close(self):
@@ -218,27 +251,41 @@ class DartBackend(Backend):
     def time(self):
         return self._world.getTime()
 
-    def step(self):
-        lift_q = self._lift.getPosition(0)
-        v = (self._lift_target - lift_q) / _SERVO_TIME_CONSTANT
-        self._lift.setCommand(0, max(-P.LIFT_SPEED, min(P.LIFT_SPEED, v)))
-        if self._servo is None:
-            for j, t in zip(self._finger_joints, self._torques):
-                j.setCommand(0, t)
-        else:
-            targets, _ = self._servo
-            for j, q, t in zip(self._finger_joints, self._q, targets):
-                v = (t - q) / _SERVO_TIME_CONSTANT
-                j.setCommand(0, max(-P.JOINT_VELOCITY_LIMIT, min(P.JOINT_VELOCITY_LIMIT, v)))
-        self._world.step()
+    def step(self, n=1):
+        self._aim_position_servo()
+        g = self._gripper
+        velocities, limits = self._motors
+        g.setCommands(self._command_dofs, np.array((self.lift_velocity(self._lift_q),)
+                                                   + tuple(velocities)))
+        if limits != self._motor_limits:
+            self._motor_limits = limits
+            f = np.array(limits)
+            g.setForceLowerLimits(self._dof_index, -f)
+            g.setForceUpperLimits(self._dof_index, f)
+        lo, hi = P.JOINT_LOWER, P.JOINT_UPPER
+        for k, (j, q, v) in enumerate(zip(self._finger_joints, self._q, velocities)):
+            leaving = ((q <= lo + _INSIDE and v > _LEAVING_SPEED)
+                       or (q >= hi - _INSIDE and v < -_LEAVING_SPEED))
+            if self._limits_on[k]:
+                change = leaving and (q <= lo + _ON_STOP or q >= hi - _ON_STOP)
+            else:
+                change = not leaving  # inside again, or no longer driven off the stop
+            if change:
+                self._limits_on[k] = not self._limits_on[k]
+                j.setLimitEnforcement(self._limits_on[k])
+        w = self._world
+        for _ in range(n):
+            w.step(False)
         self._read_state()
         self.check_finite(self._q, self._qd)
 
     def _read_state(self):
-        q = self._gripper.getPositions()
-        qd = self._gripper.getVelocities()
-        self._q = tuple(float(q[i]) for i in self._dof_index)
-        self._qd = tuple(float(qd[i]) for i in self._dof_index)
+        q = self._gripper.getPositions().tolist()
+        qd = self._gripper.getVelocities().tolist()
+        a, b, c, d = self._dof_index
+        self._q = (q[a], q[b], q[c], q[d])
+        self._qd = (qd[a], qd[b], qd[c], qd[d])
+        self._lift_q = q[self._lift_dof]
 
     # --- gripper ------------------------------------------------------------
     def joint_positions(self):
@@ -248,48 +295,34 @@ class DartBackend(Backend):
         return self._qd
 
     def joint_efforts(self):
-        if self._servo is not None:
-            return tuple(float(j.getForces()[0]) for j in self._finger_joints)
-        return tuple(self._torques)
+        dt = self.timestep
+        return tuple(float(j.getConstraintImpulse(0)) / dt for j in self._finger_joints)
 
     def set_joint_torques(self, torques):
-        if self._servo is not None:
-            self._servo = None
-            for j in self._finger_joints:
-                j.setActuatorType(dart.dynamics.ActuatorType.FORCE)
-                j.setForceLowerLimit(0, -1e3)
-                j.setForceUpperLimit(0, 1e3)
-                j.setLimitEnforcement(True)
         self._torques = list(torques)
+        per_link = {}  # a base link is the child of one joint and the parent of another
+        for t, (child, c_axis, parent, p_axis) in zip(self._torques, self._torque_axes):
+            for node, torque in ((child, t * c_axis), (parent, -t * p_axis)):
+                key = node.getName()
+                per_link[key] = (node, per_link.get(key, (node, 0.0))[1] + torque)
+        for node, torque in per_link.values():
+            node.setExtTorque(torque, True)
 
-    def set_position_targets(self, positions, max_torques):
-        """DART's SERVO actuator, fed a velocity toward each target every step.
-
-        DART's joint constraint ignores the servo while a joint sits even a hair
-        past its limit (seen: a servo at the open stop never left it), so while
-        the servo is in use the targets, clipped to the limits, keep it inside.
-        """
-        if self._servo is None:
-            for j in self._finger_joints:
-                j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
-                j.setLimitEnforcement(False)
-        for j, f in zip(self._finger_joints, max_torques):
-            j.setForceLowerLimit(0, -abs(f))
-            j.setForceUpperLimit(0, abs(f))
-        self._servo = ([min(max(t, P.JOINT_LOWER), P.JOINT_UPPER) for t in positions],
-                       list(max_torques))
+    def _command_motors(self, velocities, max_torques):
+        self._motors = (tuple(velocities), tuple(max_torques))  # sent by step(), in one call
 
     def proximity_distances(self):
         out = []
         group, option, result = self._sensed, self._ray_option, self._ray_result
+        n = self._rays_per_sensor
         for node, local in zip(self._sensor_nodes, self._ray_local):
-            world = (node.getWorldTransform().matrix() @ local)[:3].T
-            n = len(world) // 2
+            world = (node.getWorldTransform().matrix() @ local)[:3].T  # starts, then ends
             best = math.inf
             for k in range(n):
-                result.clear()
-                if group.raycast(world[k], world[n + k], option, result) and result.hasHit():
-                    best = min(best, result.mRayHits[0].mFraction)
+                if group.raycast(world[k], world[n + k], option, result):  # result is reset
+                    f = result.mRayHits[0].mFraction
+                    if f < best:
+                        best = f
             out.append(sensors.distance_from_fraction(best) if best < math.inf else math.inf)
         return tuple(out)
 
@@ -312,11 +345,8 @@ class DartBackend(Backend):
                                    float(c.penetrationDepth), None))
         return out
 
-    def set_lift(self, height):
-        self._lift_target = min(max(height, P.LIFT_LOWER), P.LIFT_UPPER)
-
     def lift_position(self):
-        return float(self._lift.getPosition(0))
+        return self._lift_q
 
     def link_pose(self, link):
         T = self._gripper.getBodyNode(link).getWorldTransform()

@@ -21,8 +21,8 @@ SHAKE_AMPLITUDE = 0.01  # m, vertical
 SHAKE_FREQUENCY = 2.0  # Hz
 SHAKE_TIME = 1.0  # s
 CLOSE_TIMEOUT = 4.0  # s
-RECORD_EVERY = 10  # steps between samples of the recorded trajectory
-CONTACT_EVERY = 5  # steps between contact reads (penetration, first touch)
+RECORD_PERIOD = 0.01  # s between samples of the recorded trajectory
+CONTACT_PERIOD = 0.01  # s between contact reads (penetration, first touch)
 
 
 def in_palm_frame(backend, point):
@@ -30,7 +30,7 @@ def in_palm_frame(backend, point):
 
 
 class Recorder:
-    """Samples of time, joints, phases, sensors, object and palm, every RECORD_EVERY steps."""
+    """Samples of time, joints, phases, sensors, object and palm, every RECORD_PERIOD."""
 
     def __init__(self, palm_clearance=P.PALM_CLEARANCE):
         self.rows = []
@@ -60,28 +60,30 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     c = GripperController(b, servo_form=servo_form, actuation=actuation)
     rec = Recorder(palm_clearance) if record else None
     m = {"object": obj, "engine": engine, "seed": seed, "actuation": actuation,
-         "timestep": b.timestep, "palm_clearance": palm_clearance}
+         "timestep": b.timestep, "control_period": c.period, "palm_clearance": palm_clearance}
     m.update({k: v for k, v in engine_options.items()})
     objs = [o.name for o in b.scene.objects]
     name = objs[0] if objs else None
-    steps = [0]
+    steps = [0]  # control periods
+    record_every = max(1, int(round(RECORD_PERIOD / c.period)))
+    contact_every = max(1, int(round(CONTACT_PERIOD / c.period)))
     max_pen = [0.0]
     first_contact = [None]
 
     def advance(seconds, stage, each=None):
-        n = int(round(seconds / b.timestep))
+        n = max(1, int(round(seconds / c.period)))
         for i in range(n):
             if each:
                 each(i)
             c.step()
             steps[0] += 1
-            if name is not None and steps[0] % CONTACT_EVERY == 0:
+            if name is not None and steps[0] % contact_every == 0:
                 contacts = b.contacts()
                 for ct in contacts:
                     max_pen[0] = max(max_pen[0], ct.penetration)
                 if contacts and first_contact[0] is None:
                     first_contact[0] = b.object_pose(name)[0]
-            if rec and steps[0] % RECORD_EVERY == 0:
+            if rec and steps[0] % record_every == 0:
                 rec.sample(c, name, stage)
 
     wall0 = time.perf_counter()
@@ -111,8 +113,10 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
         m["slip_hold_mm"] = M.slip_mm(rel0, in_palm_frame(b, b.object_pose(name)[0]))
 
     def shake(i):
-        t = i * b.timestep
-        b.set_lift(LIFT_HEIGHT + SHAKE_AMPLITUDE * math.sin(2 * math.pi * SHAKE_FREQUENCY * t))
+        w = 2 * math.pi * SHAKE_FREQUENCY
+        t = i * c.period
+        b.set_lift(LIFT_HEIGHT + SHAKE_AMPLITUDE * math.sin(w * t),
+                   SHAKE_AMPLITUDE * w * math.cos(w * t))
 
     advance(SHAKE_TIME, "shake", shake)
     b.set_lift(LIFT_HEIGHT)
@@ -131,9 +135,9 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     if name:
         m["released"] = b.object_pose(name)[0][2] < start[2] + 0.5 * LIFT_HEIGHT
     wall = time.perf_counter() - wall0
-    m["steps"] = steps[0]
-    m["steps_per_s"] = steps[0] / wall
-    m["real_time_factor"] = steps[0] * b.timestep / wall
+    m["steps"] = steps[0] * c.substeps  # physics steps
+    m["steps_per_s"] = m["steps"] / wall
+    m["real_time_factor"] = m["steps"] * b.timestep / wall
     m["open_closure"] = c.tendon
     b.close()
     return m, rec

@@ -8,8 +8,9 @@ VARIANTS = {
     "dart-ode": dict(engine="dart", collision_detector="ode"),
     "dart-fcl": dict(engine="dart", collision_detector="fcl"),
     "dart-dart": dict(engine="dart", collision_detector="dart"),
-    "bullet-iters10": dict(engine="bullet", solver_iterations=10),
-    "bullet-iters200": dict(engine="bullet", solver_iterations=200),
+    # Bullet's default sequential-impulse solver instead of the exact (Dantzig) one
+    "bullet-si": dict(engine="bullet", solver="si"),
+    "bullet-si300": dict(engine="bullet", solver="si", solver_iterations=300),
     "bullet-2ms": dict(engine="bullet", timestep=0.002),
     "dart-2ms": dict(engine="dart", timestep=0.002),
     "bullet-literal": dict(engine="bullet", servo_form="literal"),

@@ -29,8 +29,9 @@ One addition (``BASE_RESISTANCE_LAG``): our sensors never fire on the
 gripper's own links, so the bases meeting each other in a close with no
 object would never hand over to the tips. The real mechanism hands over when
 the base "hits a resistance" (PAPER II-C), so a base that lags its target by
-more than the threshold, or whose target is at the joint limit, counts as
-stopped too (latched until the next opening).
+more than the threshold, or whose target is at the joint limit, or whose tip
+is pushed off its target (``TIP_PUSHED_TOLERANCE``: the finger's end met something),
+counts as stopped too (latched until the next opening).
 """
 from sake_sim.gripper import params as P
 
@@ -87,7 +88,8 @@ class FingerUnderactuation:
         if not self.base_stopped:
             if base_sensor:
                 self.base_stopped = True  # target stays: the sensor fired just before touch
-            elif self.base - base_angle > P.BASE_RESISTANCE_LAG or self.base >= P.JOINT_UPPER:
+            elif (self.base - base_angle > P.BASE_RESISTANCE_LAG or self.base >= P.JOINT_UPPER
+                  or abs(self.tip - tip_angle) > P.TIP_PUSHED_TOLERANCE):
                 self.base_stopped = True
                 self.base = _clip(base_angle)  # resisted: stop where it is, do not push on
         if self.base_stopped:  # line 17

@@ -1,8 +1,14 @@
-"""The per-step loop that makes one command close four joints, identical for every engine.
+"""The control loop that makes one command close four joints, identical for every engine.
+
+Once per control period (CONTROL_PERIOD, 10 ms):
 
     driver setpoint -> min-jerk reference newPos(t) -> Algorithm 1 per finger
     (base/tip targets) -> servo law per joint (eq. 1-4, saturated at the
-    effort's torque) -> Backend.set_joint_torques -> Backend.step
+    effort's torque) -> the motor it drives (servo.motor_command) ->
+    Backend.set_joint_motors -> Backend.step(n) for the n physics steps of the period
+
+A released servo is a back-driven gearbox: motors at zero speed with the
+gears' friction as their torque limit.
 
 The paper's servo drives one tendon; the simulation has no tendon, so the one
 servo's law is applied at each joint, on the targets Algorithm 1 hands it.
@@ -15,7 +21,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.algorithm1 import FingerUnderactuation
 from sake_sim.gripper.driver import Driver, Mode
-from sake_sim.gripper.servo import ServoLaw
+from sake_sim.gripper.servo import ServoLaw, motor_command
 from sake_sim.gripper.trajectory import MinimumJerk
 
 ACTUATIONS = ("algorithm1", "coupled")
@@ -27,12 +33,18 @@ _FOLLOWS = {"close_base": (1.0, 0.0), "open_base": (1.0, 0.0), "close_tip": (0.0
 
 
 class GripperController:
-    """Runs one gripper on one backend. Call :meth:`step` once per physics step."""
+    """Runs one gripper on one backend. Each :meth:`step` is one control period
+    (``period`` s, a whole number of physics steps)."""
 
-    def __init__(self, backend, driver=None, servo_form="standard", actuation="algorithm1"):
+    def __init__(self, backend, driver=None, servo_form="standard", actuation="algorithm1",
+                 period=P.CONTROL_PERIOD):
         if actuation not in ACTUATIONS:
             raise ValueError("actuation must be one of %s, got %r" % (ACTUATIONS, actuation))
+        if not (period > 0 and math.isfinite(period)):
+            raise ValueError("control period must be positive, got %r" % (period,))
         self.backend = backend
+        self.substeps = max(1, int(round(period / backend.timestep)))
+        self.period = self.substeps * backend.timestep
         self.driver = driver or Driver()
         self.actuation = actuation
         self.servo = ServoLaw(4, servo_form)
@@ -46,10 +58,11 @@ class GripperController:
         self.torques = (0.0,) * 4
         self.sensor_distances = (math.inf,) * 4
         self.reports = []  # finished goals' reports, newest last, for the caller to pop
-        self._sensing_every = max(1, int(round(P.PROXIMITY_PERIOD / backend.timestep)))
+        self._sensing_every = max(1, int(round(P.PROXIMITY_PERIOD / self.period)))
         self._until_sensing = 0
         self._version = self.driver.setpoint.version
         self._active = False
+        self._move = None  # (mode, closure) of the move the reference is running
 
     @property
     def tendon(self):
@@ -67,63 +80,77 @@ class GripperController:
         qd = b.joint_velocities()
         tendon = C.tendon_closure(q)
         ref = self.reference
-        new_pos, vel, acc = ref.sample(t)
-        report = self.driver.update(t, tendon, self.mean_torque(), new_pos, ref.finished(t))
+        report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
+                                    ref.finished(t))
         if report is not None:
             self.reports.append(report)
         sp = self.driver.setpoint
         if sp.version != self._version:
             self._version = sp.version
             self._on_new_setpoint(sp, t, q, tendon)
-            new_pos, vel, acc = ref.sample(t)
+        # The servo's command holds for the whole period: aim at the reference's middle.
+        new_pos, vel, acc = ref.sample(t + 0.5 * self.period)
         self._until_sensing -= 1
         if self._until_sensing <= 0:  # the sensors sample at their own rate
             self._until_sensing = self._sensing_every
             self.sensor_distances = b.proximity_distances()
         if self._lifting:
-            b.set_lift(self.lift_reference.sample(t)[0])
-            self._lifting = not self.lift_reference.finished(t - b.timestep)
+            lift = self.lift_reference  # aim at where it is now, at its mean speed this period
+            here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
+            b.set_lift(here, (then - here) / self.period)
+            self._lifting = not lift.finished(t)
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
-            b.set_joint_torques(self.torques)
+            b.set_joint_motors((0.0,) * 4, (P.SERVO_BACKDRIVE_FRICTION,) * 4)
+        elif self.actuation == "coupled":
+            half = 0.5 * new_pos
+            self.targets = (half,) * 4
+            self.torques = (sp.torque,) * 4
+            b.set_position_targets(self.targets, self.torques)
         else:
-            if self.actuation == "coupled":
-                half = 0.5 * new_pos
-                self.targets = (half,) * 4
-                self.torques = (sp.torque,) * 4
-                b.set_position_targets(self.targets, self.torques)
-            else:
-                self._algorithm1(sp, new_pos, vel, acc, q, qd)
-        b.step()
+            self._algorithm1(sp, new_pos, vel, acc, q, qd)
+        b.step(self.substeps)
 
     def _algorithm1(self, sp, new_pos, vel, acc, q, qd):
-        fires = self.sensors_firing()
-        targets, vrefs, arefs = [], [], []
-        for k, finger in enumerate(self.fingers):
-            base, tip = finger.step(new_pos, q[2 * k], q[2 * k + 1], fires[2 * k],
-                                    fires[2 * k + 1])
-            wb, wt = _FOLLOWS[finger.phase]
-            targets += (base, tip)
-            vrefs += (wb * vel, wt * vel)
-            arefs += (wb * acc, wt * acc)
-        self.targets = tuple(targets)
-        self.torques = tuple(self.servo.torques(targets, vrefs, arefs, q, qd, sp.torque,
-                                                self.backend.timestep))
-        self.backend.set_joint_torques(self.torques)
+        r = P.PROXIMITY_RANGE
+        d = self.sensor_distances
+        f1, f2 = self.fingers
+        b1, t1 = f1.step(new_pos, q[0], q[1], d[0] <= r, d[1] <= r)
+        b2, t2 = f2.step(new_pos, q[2], q[3], d[2] <= r, d[3] <= r)
+        w1b, w1t = _FOLLOWS[f1.phase]
+        w2b, w2t = _FOLLOWS[f2.phase]
+        self.targets = (b1, t1, b2, t2)
+        self.torques = tuple(self.servo.torques(
+            self.targets, (w1b * vel, w1t * vel, w2b * vel, w2t * vel),
+            (w1b * acc, w1t * acc, w2b * acc, w2t * acc), q, qd, sp.torque, self.period))
+        # A servo's goal lies inside its range, so its motor never drives a joint into
+        # a stop: within the period it at most reaches it.
+        T, lo, hi = self.period, P.JOINT_LOWER, P.JOINT_UPPER
+        speeds, limits = [], []
+        for tau, qj in zip(self.torques, q):
+            v, f = motor_command(tau)
+            speeds.append(min(max(v, (lo - qj) / T), (hi - qj) / T))
+            limits.append(f)
+        self.backend.set_joint_motors(speeds, limits)
 
     def _on_new_setpoint(self, sp, t, q, tendon):
         if sp.mode == Mode.RELEASED:
             self._active = False
+            self._move = None
             return
         if not self._active:  # leaving release: start from where the springs left the fingers
             self._active = True
             for k, finger in enumerate(self.fingers):
                 finger.reset(q[2 * k], q[2 * k + 1])
             self.servo.reset()
+        move = (sp.mode, sp.closure)
+        if move == self._move:  # only the torque changed (the driver's holding torque)
+            return
+        self._move = move
         # The real servo's position is the tendon's: a new move starts from where the
         # fingers are, not from where a blocked reference had run ahead to.
         self.reference.hold(tendon, t)
-        self.reference.retarget(sp.closure, t)
+        self.reference.retarget(sp.closure, t, max_speed=reference_speed(sp.torque))
 
     def lift_to(self, height):
         """Moves the mount to ``height`` (m) on a minimum-jerk path at the lift's speed."""
@@ -138,6 +165,15 @@ class GripperController:
         return sum(abs(x) for x in self.torques) / 4.0
 
     def run(self, seconds):
-        """Steps for ``seconds`` of simulated time."""
-        for _ in range(int(round(seconds / self.backend.timestep))):
+        """Steps for ``seconds`` of simulated time (whole control periods)."""
+        for _ in range(int(round(seconds / self.period))):
             self.step()
+
+
+def reference_speed(torque):
+    """Top speed of the reference for a move at ``torque`` (N m), rad/s: what the
+    motor reaches at that PWM against the springs (REFERENCE_SPEED_SHARE of its
+    no-load speed), at most the joint velocity limit. A faster reference would
+    run ahead of the fingers (and look like an obstacle to Algorithm 1)."""
+    return min(P.JOINT_VELOCITY_LIMIT,
+               max(P.REFERENCE_SPEED_SHARE * torque / P.JOINT_MOTOR_DAMPING, 0.05))

@@ -55,10 +55,13 @@ SPRING_REST_ANGLE = 0.0
 #: does not on the real gripper; with the rates above alone a released finger
 #: sags to ~60 deg. 0.04 N m holds them flat with margin.
 SPRING_PRELOAD = 0.04
-#: Joint viscous damping, N m s/rad. CHOSEN: SAKE's MuJoCo uses 0.05, which with
-#: these weak springs would take ~10 s to open a released gripper (time constant
-#: damping/rate); 0.002 gives about a second, as the real gripper does.
-JOINT_DAMPING = 0.002
+#: Viscous damping of the joints themselves, N m s/rad. SAKE's MuJoCo uses 0.05
+#: (HW). CHOSEN 0: while the servo is powered, its motor's back-EMF
+#: (JOINT_MOTOR_DAMPING, ~0.9) dwarfs any bearing damping, and a released
+#: finger is slowed by back-driving the servo's gears (SERVO_BACKDRIVE_FRICTION).
+#: (An explicit damping torque held over a control period would also be
+#: unstable on the finger's smallest inertia: dt b / I = 2.7 at 10 ms.)
+JOINT_DAMPING = 0.0
 
 # --------------------------------------------------------------------------
 # Contact (CHOSEN unless stated)
@@ -81,10 +84,12 @@ PROXIMITY_RANGE = 0.006
 PROXIMITY_RAY_FRACTIONS = (0.2, 0.5, 0.8)
 #: Rays start this far inside the face so a touching object is still hit. CHOSEN.
 PROXIMITY_RAY_INSET = 0.001
-#: Sensor sampling period, s. CHOSEN: IR proximity sensors run at ~100-250 Hz;
-#: at the fingers' top speed (~0.4 m/s at the tip) 4 ms is 1.5 mm of travel,
-#: well inside the range. Ray casts are the stack's main cost per step.
-PROXIMITY_PERIOD = 0.004
+#: Sensor sampling period, s. CHOSEN: IR proximity sensors sample at ~50-250 Hz;
+#: a face moving at the reference's top speed (JOINT_VELOCITY_LIMIT, at most
+#: 5 cm from its joint) travels < 4 mm per 20 ms sample, inside the range, so a
+#: sensor still fires before touch. The ray casts are the stack's largest cost
+#: (12 rays, ~30 us on Bullet and ~50 us on DART per sample): 50 Hz halves it.
+PROXIMITY_PERIOD = 0.02
 
 # --------------------------------------------------------------------------
 # Servo (HW: Dynamixel MX-64AR) and the driver's scales (DRV)
@@ -104,38 +109,62 @@ HOLDING_EFFORT_FRACTION = 0.13
 #: their limit with nothing left for the tips, and the tips could never meet.)
 CLOSURE_MAX = 2.0 * JOINT_UPPER
 
+SERVO_NO_LOAD_SPEED = 2.0 * math.pi * 63.0 / 60.0  # rad/s, 63 rpm at 12 V. HW.
+
 _SERVO_TRAVEL_RAD = 2.0 * math.pi * DRIVER_FULL_TRAVEL_TICKS / SERVO_TICKS_PER_TURN
-#: Torque available at each finger joint at 100 % effort, N m. Derived by
-#: virtual work: the servo's torque at the driver's 100 % limit (800/1023 of
-#: stall) over its 2500-tick stroke equals the work of four joints over their
-#: travel. ~2.3 N m; gives ~45 N at a fingertip, consistent with PAPER's 5 kg hold.
-JOINT_TORQUE_AT_FULL_EFFORT = (
-    SERVO_STALL_TORQUE * DRIVER_TORQUE_LIMIT_FULL / DRIVER_TORQUE_LIMIT_MAX
-    * _SERVO_TRAVEL_RAD / (4.0 * (JOINT_UPPER - JOINT_LOWER)))
+#: The motor as seen at one finger joint at full PWM. Algorithm 1 moves one
+#: joint per finger at a time (base, then tip), so a moving joint turns at the
+#: rate of the closure, which follows the servo over the stroke: no-load speed
+#: SERVO_NO_LOAD_SPEED * CLOSURE_MAX / stroke (~6.7 rad/s; a full stroke in
+#: ~0.58 s, as HW derives), and by virtual work (the servo's power shared by the
+#: two fingers) a stall torque of SERVO_STALL_TORQUE * stroke / (2 CLOSURE_MAX)
+#: (~3.0 N m).
+JOINT_NO_LOAD_SPEED = SERVO_NO_LOAD_SPEED * CLOSURE_MAX / _SERVO_TRAVEL_RAD
+JOINT_STALL_TORQUE = SERVO_STALL_TORQUE * _SERVO_TRAVEL_RAD / (2.0 * CLOSURE_MAX)
+#: A DC motor's torque falls linearly from stall to zero at no-load speed: at a
+#: PWM command worth tau of stall torque it gives tau - b * qd (back-EMF), with
+#: b = stall torque / no-load speed, N m s/rad (~0.44).
+JOINT_MOTOR_DAMPING = JOINT_STALL_TORQUE / JOINT_NO_LOAD_SPEED
+#: Torque available at each finger joint at 100 % effort, N m: the stall torque
+#: at the driver's 100 % torque limit (800/1023 of full PWM). ~2.3 N m; gives
+#: ~45 N at a fingertip, consistent with PAPER's 5 kg hold.
+JOINT_TORQUE_AT_FULL_EFFORT = JOINT_STALL_TORQUE * DRIVER_TORQUE_LIMIT_FULL / DRIVER_TORQUE_LIMIT_MAX
+#: Friction of the servo back-driven through its 200:1 gears, per joint, N m: all a
+#: released servo resists with, and the least a powered one does. HW gives no
+#: figure. CHOSEN: half the spring preload, so the springs still open a released
+#: gripper fully, in a few tenths of a second.
+SERVO_BACKDRIVE_FRICTION = 0.02
 
 # --------------------------------------------------------------------------
-# Servo law gains, per joint (PAPER eq. 1-4 in SI: N m/rad, N m s/rad ...)
+# Servo law gains, per joint (PAPER eq. 1-4). tau, the law's output, is the
+# motor command (PWM) expressed as the stall torque it gives at the joint, N m.
 # --------------------------------------------------------------------------
 #: Smallest effective inertia of one finger (base + tip), kg m^2: the smallest
 #: eigenvalue of its 2x2 joint-space mass matrix at q = 0 (pybullet
 #: calculateMassMatrix on the URDF; base and tip counter-rotating about the
-#: tip's centre of mass). The explicit servo law below must be stable on it.
+#: tip's centre of mass). dt * JOINT_MOTOR_DAMPING / I = ~60: the motor reaches
+#: its speed within one 1 ms step, which is why it is modelled as a velocity
+#: source with a torque limit, solved implicitly by the engine (servo.py).
 FINGER_MIN_INERTIA = 7.3e-6
-#: Gains, CHOSEN against FINGER_MIN_INERTIA at a 1 ms step (explicit law):
-#: dt KD / I_min = 0.55 (< 2 for stability; 0.012 gave 1.6 and Bullet's base
-#: and tip went into a counter-rotating oscillation), dt^2 KP / I_min = 0.27;
-#: KP high enough that a 1 rad blockage gives about the full-effort torque.
-SERVO_KP = 2.0
-SERVO_KD = 0.004  # N m s/rad
-SERVO_KI = 4.0  # N m/(rad s): removes the spring's steady offset. CHOSEN.
+#: Gains, CHOSEN. The motor turns the law's tau into speed tau / b, so the
+#: position loop's rate is KP / b (~45 /s) and a control period T is stable
+#: while T KP / b < 2 (0.45 at 10 ms). KP gives the full-effort torque at
+#: ~0.12 rad of error; the spring's closed-hand load (~0.055 N m) leaves 3 mrad.
+SERVO_KP = 20.0  # N m/rad
+SERVO_KD = 0.05  # N m s/rad: a light damping of the loop, well below b (< b for stability)
+SERVO_KI = 10.0  # N m/(rad s): removes the spring's steady offset. CHOSEN.
 #: The integral term never supplies more than this, N m. CHOSEN: about twice the
 #: steady load it is there for (spring preload + rate + the finger's weight,
 #: ~0.05 N m); a looser clamp (kappa) let it keep closing fingers after a cancel.
 SERVO_INTEGRAL_LIMIT = 0.1
-#: Feed-forward K_FF1 (velocity) and K_FF2 (acceleration) of eq. 2. CHOSEN:
-#: K_FF1 ~ the joint damping, K_FF2 ~ the finger's inertia about the knuckle.
-SERVO_KFF1 = JOINT_DAMPING
-SERVO_KFF2 = 1.8e-4
+#: Feed-forward of eq. 2. K_FF1 = b, so the reference speed costs exactly the
+#: back-EMF it meets; K_FF2 = 0, since the motor model has no inertia of its
+#: own (neither engine models rotor inertia) and needs no torque to accelerate.
+SERVO_KFF1 = JOINT_MOTOR_DAMPING
+SERVO_KFF2 = 0.0
+#: Share of the motor's no-load speed at the effort's PWM that a move's reference
+#: asks for. CHOSEN: leaves ~20 % of the torque to the springs and the loop.
+REFERENCE_SPEED_SHARE = 0.8
 #: Guard for the literal eq. 3 (divides by q_dot): |q_dot| is floored here. rad/s.
 LITERAL_VELOCITY_GUARD = 0.05
 
@@ -144,10 +173,14 @@ LITERAL_VELOCITY_GUARD = 0.05
 # --------------------------------------------------------------------------
 #: A base link lagging its target by more than this is "resisted" (hit the
 #: other finger or an object the sensor missed). CHOSEN; see algorithm1.py.
-BASE_RESISTANCE_LAG = 0.25  # rad
+BASE_RESISTANCE_LAG = 0.05  # rad (the motor tracks a free reference within ~5 mrad)
 #: A measured tip angle this close to its open stop counts as "completely
 #: opened" (Algorithm 1 line 9). CHOSEN: a few times the solver's jitter.
 TIP_OPEN_TOLERANCE = 0.02  # rad
+#: While its base closes, a tip pushed this far off its target means the finger's
+#: end met something (in a close without object: the other fingertip), so the
+#: base stops there. CHOSEN: the same few times the solver's jitter.
+TIP_PUSHED_TOLERANCE = 0.02  # rad
 DRIVER_POLL_PERIOD = 0.1  # s, the driver compares servo readings this often. DRV.
 DRIVER_MOTION_TIMEOUT = 5.0  # s, it stops waiting after this. DRV.
 #: Two readings "match" within this, rad (the servo reports whole ticks:
@@ -166,7 +199,16 @@ NOETIC_CLOSED = 0.27
 # --------------------------------------------------------------------------
 # Simulation
 # --------------------------------------------------------------------------
-PHYSICS_TIMESTEP = 0.001  # s. CHOSEN: the servo law above needs <= 1 ms.
+PHYSICS_TIMESTEP = 0.001  # s. CHOSEN: contacts of 2 cm links; 2 ms quadrupled Bullet's penetration.
+#: The control period: driver, reference, Algorithm 1 and the servo law run once
+#: per period and the engine holds their commands for the steps in between, s.
+#: CHOSEN: 100 Hz, the rate a Dynamixel-class servo loop needs here (T KP / b
+#: = 0.45, above); the engines' implicit motors keep the contacts stable.
+CONTROL_PERIOD = 0.01
+#: Time constant of position servos built on the velocity motors (the lift and
+#: the comparison's engine-servo baseline), s. CHOSEN: two control periods
+#: (stable, T / tau = 0.5), fast against a one-second move.
+POSITION_SERVO_TIME_CONSTANT = 0.02
 GRAVITY = -9.81  # m/s^2
 #: Lift (mount) axis travel, m, and its force and speed limits. CHOSEN.
 LIFT_LOWER = -0.5

@@ -17,10 +17,28 @@ divides the derivative term by it, which is singular at rest. Two forms:
   ``LITERAL_VELOCITY_GUARD`` (sign kept, 0 taken as +) so the law stays finite.
 
 kappa, the PWM limit of eq. 1, is the joint torque limit set by the effort.
+tau, the paper's PWM command, is expressed as the stall torque it gives at the
+joint (N m), so the gains are in SI units.
+
+The motor (:func:`motor_command`): the PWM drives a DC motor whose torque is
+tau - b qd (back-EMF, b = ``JOINT_MOTOR_DAMPING``). Against a finger link's
+inertia b is enormous (dt b / I ~ 60 at 1 ms), so within a step the motor is at
+its speed tau / b unless the load stalls it, where it gives its stall torque
+tau: a velocity source with torque limit |tau|, which both engines solve
+implicitly in their constraint solvers. The limit never falls below the gears'
+back-drive friction (a servo's finger does not swing free at zero PWM).
+Because |tau| grows with the position error, a finger pushed back pushes harder
+(the law's stiffness), up to kappa. The implicit motor is what lets the law run
+at the control period (``CONTROL_PERIOD``) rather than every physics step.
 """
 from sake_sim.gripper import params as P
 
 FORMS = ("standard", "literal")
+
+
+def motor_command(tau, damping=P.JOINT_MOTOR_DAMPING, friction=P.SERVO_BACKDRIVE_FRICTION):
+    """The motor a PWM command ``tau`` (N m of stall torque) makes: (speed rad/s, torque limit N m)."""
+    return tau / damping, max(abs(tau), friction)
 
 
 class ServoLaw:
@@ -43,13 +61,13 @@ class ServoLaw:
         self._last_velocity = [0.0] * self.n
 
     def torques(self, q_ref, qd_ref, qdd_ref, q, qd, kappa, dt):
-        """Joint torques for one step.
+        """The PWM commands (N m of stall torque) for one control period.
 
         Args:
           q_ref, qd_ref, qdd_ref: reference position, velocity, acceleration per joint.
           q, qd: measured position and velocity per joint.
           kappa: torque limit (N m, >= 0), the saturation of eq. 1.
-          dt: time step, s.
+          dt: control period, s.
         """
         out = [0.0] * self.n
         for j in range(self.n):

@@ -19,7 +19,6 @@ With ``~interface: noetic`` it speaks the later driver's interface B instead
 """
 import math
 import threading
-import time
 
 import actionlib
 import rospy
@@ -43,11 +42,11 @@ from sake_sim.simulation import Simulation
 
 JOINT_STATE_RATE = 100.0  # Hz, as Gazebo's joint state plugin (DRV notes)
 NOETIC_JOINT_STATE_RATE = 50.0  # Hz, interface B's driver (DRV)
-FEEDBACK_PERIOD = 0.05  # s between interface B feedback messages. CHOSEN.
-#: /clock messages per second of sim time. CHOSEN: gazebo_ros throttles /clock too
-#: (pub_clock_frequency, 100 Hz); publishing at every 1 ms step capped the node at
-#: ~2x real time, since each rospy publish costs about as much as a physics step.
-CLOCK_RATE = 200.0
+FEEDBACK_PERIOD = 0.05  # s of sim time between interface B feedback messages. CHOSEN.
+#: /clock messages per second of sim time, at most one per control period (100 Hz).
+#: CHOSEN: as gazebo_ros (pub_clock_frequency, 100 Hz); each rospy publish costs
+#: about as much as a physics step, so /clock at every 1 ms step would cap the node.
+CLOCK_RATE = 100.0
 INTERFACES = ("driver", "noetic")
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulated servo does not heat: it reports this temperature and voltage. CHOSEN.
@@ -126,8 +125,9 @@ class GripperEndpoint:
             if rospy.is_shutdown():
                 self.server.set_aborted(text="simulator shutting down")
                 return
-            if time.monotonic() >= next_feedback:
-                next_feedback = time.monotonic() + FEEDBACK_PERIOD
+            now = self.gripper.sim_time()
+            if now >= next_feedback:
+                next_feedback = now + FEEDBACK_PERIOD
                 fb = self.feedback()
                 if fb is not None:
                     self.server.publish_feedback(fb)
@@ -252,7 +252,7 @@ class SimNode:
         self.sim.close()
 
     def loop(self):
-        dt = self.sim.timestep
+        dt = self.sim.period
         rate = NOETIC_JOINT_STATE_RATE if self.interface == "noetic" else JOINT_STATE_RATE
         js_every = max(1, int(round(1.0 / (rate * dt))))
         diag_every = max(1, int(round(DIAGNOSTICS_PERIOD / dt)))
