@@ -10,13 +10,14 @@ while the gripper holds the lifted can:
   * stack                - GripperController.step(): driver, min-jerk reference,
                            Algorithm 1, servo law, motor commands, proximity sensors,
                            spring torques and state reads, and the engine's steps.
-Rounds alternate between the three (median of ROUNDS, each STEPS physics steps).
-"Stack cost" is the stack's time per physics step over the faster of the two
-engine figures. Then whole grasp episodes (the paper's sequence, through
+Each round times the three back to back (STEPS physics steps each); figures
+are medians over ROUNDS, and "stack cost" is the median over rounds of the
+stack's time per step over the faster engine figure of the same round (this
+shared machine's speed drifts by tens of percent within a minute). Then whole grasp episodes (the paper's sequence, through
 compare.trial.run_trial, which also reads contacts and poses for its metrics)
 give the real-time factor. Prints a Markdown table; figures go into the README.
 
-    python bench/bench_engines.py [--rounds 7] [--steps 3000] [--episodes 3]
+    python bench/bench_engines.py [--rounds 21] [--steps 1000] [--episodes 3]
 """
 import argparse
 import statistics
@@ -66,35 +67,38 @@ def per_step_us(fn, calls, steps_per_call):
 
 
 def measure(engine, rounds, steps):
+    """Medians over rounds of (engine 1 ms us/step, engine n-step us/step, stack us/step,
+    stack / faster engine): each round times the three back to back, so the ratio
+    compares figures taken within a fraction of a second of each other."""
     b, c = holding(engine)
     n = c.substeps
-    engine_1, engine_n, stack = [], [], []
+    rows = []
     for _ in range(rounds):
-        stack.append(per_step_us(c.step, steps // n, n))
-        engine_1.append(per_step_us(engine_call(b, 1), steps, 1))
-        engine_n.append(per_step_us(engine_call(b, n), steps // n, n))
+        stack = per_step_us(c.step, steps // n, n)
+        e1 = per_step_us(engine_call(b, 1), steps, 1)
+        en = per_step_us(engine_call(b, n), steps // n, n)
         c.step()  # back to the stack's own commands and substeps
+        rows.append((e1, en, stack, stack / min(e1, en)))
     held = b.object_pose("soup_can")[0][2] > 0.12
     b.close()
-    return (statistics.median(engine_1), statistics.median(engine_n), statistics.median(stack),
-            held)
+    return [statistics.median(col) for col in zip(*rows)], held
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--rounds", type=int, default=21)
+    ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--episodes", type=int, default=3)
     args = ap.parse_args()
     print("| engine | engine, 1 ms calls (us/step) | engine, 10 ms calls (us/step) | "
           "full stack (us/step) | stack cost over engine | grasp episode (x real time) |")
     print("|---|---|---|---|---|---|")
     for engine in backends.ENGINES:
-        e1, en, stack, held = measure(engine, args.rounds, args.steps)
+        (e1, en, stack, ratio), held = measure(engine, args.rounds, args.steps)
         rtf = statistics.median(run_trial("soup_can", engine, seed=s)[0]["real_time_factor"]
                                 for s in range(args.episodes))
         print("| %s | %.1f | %.1f | %.1f | %+.0f %% | %.1f |%s" % (
-            engine, e1, en, stack, 100 * (stack / min(e1, en) - 1), rtf,
+            engine, e1, en, stack, 100 * (ratio - 1), rtf,
             "" if held else " (can dropped!)"))
 
 

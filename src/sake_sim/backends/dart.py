@@ -238,6 +238,7 @@ class DartBackend(Backend):
         self._position_targets = None
         self._motor_limits = None
         self._limits_on = [True] * 4
+        self._all_limits_on = True
         for j in self._finger_joints:
             j.setLimitEnforcement(True)
         self._command_motors((0.0,) * 4, (0.0,) * 4)
@@ -262,6 +263,19 @@ class DartBackend(Backend):
             f = np.array(limits)
             g.setForceLowerLimits(self._dof_index, -f)
             g.setForceUpperLimits(self._dof_index, f)
+        q = self._q
+        if not (self._all_limits_on and P.JOINT_LOWER + _INSIDE < min(q)
+                and max(q) < P.JOINT_UPPER - _INSIDE):  # else: all well inside their stops
+            self._update_stops(velocities)
+        w = self._world
+        for _ in range(n):
+            w.step(False)
+        self._read_state()
+        self.check_finite(self._q, self._qd)
+
+    def _update_stops(self, velocities):
+        """Lifts the stop of a joint whose motor drives it off that stop (DART would skip
+        the servo there) and restores it once the joint is well inside."""
         lo, hi = P.JOINT_LOWER, P.JOINT_UPPER
         for k, (j, q, v) in enumerate(zip(self._finger_joints, self._q, velocities)):
             leaving = ((q <= lo + _INSIDE and v > _LEAVING_SPEED)
@@ -273,11 +287,7 @@ class DartBackend(Backend):
             if change:
                 self._limits_on[k] = not self._limits_on[k]
                 j.setLimitEnforcement(self._limits_on[k])
-        w = self._world
-        for _ in range(n):
-            w.step(False)
-        self._read_state()
-        self.check_finite(self._q, self._qd)
+        self._all_limits_on = all(self._limits_on)
 
     def _read_state(self):
         q = self._gripper.getPositions().tolist()
@@ -316,7 +326,8 @@ class DartBackend(Backend):
         group, option, result = self._sensed, self._ray_option, self._ray_result
         n = self._rays_per_sensor
         for node, local in zip(self._sensor_nodes, self._ray_local):
-            world = (node.getWorldTransform().matrix() @ local)[:3].T  # starts, then ends
+            # getTransform() (world by default) is ~1.5 us cheaper than getWorldTransform()
+            world = (node.getTransform().matrix() @ local)[:3].T  # starts, then ends
             best = math.inf
             for k in range(n):
                 if group.raycast(world[k], world[n + k], option, result):  # result is reset

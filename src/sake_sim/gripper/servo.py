@@ -70,24 +70,29 @@ class ServoLaw:
           dt: control period, s.
         """
         out = [0.0] * self.n
+        kp, ki, kd, kff1, kff2 = self.kp, self.ki, self.kd, self.kff1, self.kff2
+        integral = self.integral
+        if self.form == "standard":
+            # The integral term never supplies more than integral_limit (nor kappa).
+            i_limit = min(kappa, self.integral_limit) / ki if ki > 0.0 else 0.0
+            for j in range(self.n):
+                e = q_ref[j] - q[j]
+                u = (kff1 * qd_ref[j] + kff2 * qdd_ref[j] + kp * e + ki * integral[j]
+                     + kd * (qd_ref[j] - qd[j]))
+                # Anti-windup: integrate only while it does not push further into saturation.
+                if not ((u > kappa or u < -kappa) and (u > 0) == (e > 0)):
+                    integral[j] += e * dt
+                if ki > 0.0:
+                    integral[j] = max(-i_limit, min(i_limit, integral[j]))
+                out[j] = kappa if u > kappa else -kappa if u < -kappa else u  # eq. 1
+            return out
         for j in range(self.n):
             e = q_ref[j] - q[j]
-            if self.form == "standard":
-                u = (self.kff1 * qd_ref[j] + self.kff2 * qdd_ref[j] + self.kp * e
-                     + self.ki * self.integral[j] + self.kd * (qd_ref[j] - qd[j]))
-                saturated = u > kappa or u < -kappa
-                # Anti-windup: integrate only while it does not push further into saturation.
-                if not (saturated and (u > 0) == (e > 0)):
-                    self.integral[j] += e * dt
-                if self.ki > 0.0:
-                    limit = min(kappa, self.integral_limit) / self.ki
-                    self.integral[j] = max(-limit, min(limit, self.integral[j]))
-            else:
-                v = qd[j]
-                acc = (v - self._last_velocity[j]) / dt if dt > 0 else 0.0
-                self._last_velocity[j] = v
-                guarded = v if abs(v) >= self.guard else (self.guard if v >= 0.0 else -self.guard)
-                u = (self.kff1 * v + self.kff2 * acc  # eq. 2, measured derivatives
-                     + self.kp * e + self.ki * e * v + self.kd * e / guarded)  # eq. 3
+            v = qd[j]
+            acc = (v - self._last_velocity[j]) / dt if dt > 0 else 0.0
+            self._last_velocity[j] = v
+            guarded = v if abs(v) >= self.guard else (self.guard if v >= 0.0 else -self.guard)
+            u = (kff1 * v + kff2 * acc  # eq. 2, measured derivatives
+                 + kp * e + ki * e * v + kd * e / guarded)  # eq. 3
             out[j] = kappa if u > kappa else -kappa if u < -kappa else u  # eq. 1
         return out
