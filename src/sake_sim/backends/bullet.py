@@ -2,10 +2,11 @@
 
 Bullet knowledge kept here:
 
-* The constraint solver is the exact MLCP one (Dantzig, as DART's) rather than
-  pybullet's default sequential impulses: on the grasp trials it was 20-35 %
-  faster at equal or better grasps and let a held object rest
-  (``solver="si"`` keeps the default, for the comparison).
+* The constraint solver is pybullet's default, sequential impulses (``"si"``).
+  The exact MLCP one (``"dantzig"``, as DART uses) was 20-35 % faster on the
+  grasp trials and let held objects rest, but when the fingertips jam on each
+  other in a close without object it flung them to pybullet's 100 rad/s clamp
+  (sequential impulses: < 25 rad/s), so it is a comparison variant only.
 * pybullet has no joint springs: the spring torques go in with TORQUE_CONTROL,
   which acts on top of the joint's velocity motor but lasts one
   ``stepSimulation`` call. ``step(n)`` makes that one call with
@@ -32,7 +33,12 @@ from sake_sim.model import names, sensors
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2
 _ALL = 0xFFFF
-SOLVERS = ("dantzig", "si")
+SOLVERS = ("si", "dantzig")
+#: Sequential impulses stop iterating below this residual. CHOSEN: pybullet's
+#: 1e-7 ran all 50 iterations on every grasp step; with 1e-4 the soup can, coffee
+#: can, tennis ball, cracker box and baseball trials held, slipped and tilted as
+#: before (within the seeds' spread) and ran ~10 % faster.
+_SI_RESIDUAL = 1e-4
 #: Constraint regularisation for the Dantzig solver. CHOSEN on the soup-can,
 #: coffee-can and cracker-box trials: 0 left the held soup can rocking (0.2 rad/s
 #: RMS at the joints); 1e-6 and 1e-5 hold it still with < 0.03 mm penetration,
@@ -43,7 +49,7 @@ _DANTZIG_CFM = 1e-5
 class BulletBackend(Backend):
     name = "bullet"
 
-    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="dantzig",
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="si",
                  solver_iterations=None):
         super().__init__(timestep)
         if solver not in SOLVERS:
@@ -68,6 +74,8 @@ class BulletBackend(Backend):
         if self.solver == "dantzig":
             p.setPhysicsEngineParameter(constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG,
                                         globalCFM=_DANTZIG_CFM)
+        else:
+            p.setPhysicsEngineParameter(solverResidualThreshold=_SI_RESIDUAL)
         if self._solver_iterations:
             p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
         p.setAdditionalSearchPath(pybullet_data.getDataPath())

@@ -256,8 +256,8 @@ class DartBackend(Backend):
         self._aim_position_servo()
         g = self._gripper
         velocities, limits = self._motors
-        g.setCommands(self._command_dofs, np.array((self.lift_velocity(self._lift_q),)
-                                                   + tuple(velocities)))
+        g.setCommands(self._command_dofs,
+                      np.array((self.lift_velocity(self._lift_q),) + velocities))
         if limits != self._motor_limits:
             self._motor_limits = limits
             f = np.array(limits)

@@ -126,12 +126,10 @@ class GripperController:
         # A servo's goal lies inside its range, so its motor never drives a joint into
         # a stop: within the period it at most reaches it.
         T, lo, hi = self.period, P.JOINT_LOWER, P.JOINT_UPPER
-        speeds, limits = [], []
-        for tau, qj in zip(self.torques, q):
-            v, f = motor_command(tau)
-            speeds.append(min(max(v, (lo - qj) / T), (hi - qj) / T))
-            limits.append(f)
-        self.backend.set_joint_motors(speeds, limits)
+        motors = [motor_command(tau) for tau in self.torques]
+        self.backend.set_joint_motors(
+            [min(max(v, (lo - qj) / T), (hi - qj) / T) for (v, _), qj in zip(motors, q)],
+            [f for _, f in motors])
 
     def _on_new_setpoint(self, sp, t, q, tendon):
         if sp.mode == Mode.RELEASED:
