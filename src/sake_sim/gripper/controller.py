@@ -13,7 +13,8 @@ gears' friction as their torque limit.
 The paper's servo drives one tendon; the simulation has no tendon, so the one
 servo's law is applied at each joint, on the targets Algorithm 1 hands it.
 The ``coupled`` actuation is the comparison's baseline: no sensors, both
-joints of a finger follow half the closure through the engine's own servo.
+joints of a finger follow half the closure through a position servo on the
+same motors (Backend.set_position_targets).
 """
 import math
 

@@ -1,0 +1,50 @@
+"""The control loop's own rules, on a real engine (Bullet, the faster to load)."""
+import pytest
+
+from sake_sim import backends
+from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
+from sake_sim.gripper.controller import GripperController, reference_speed
+from sake_sim.gripper.driver import Goal
+from sake_sim.scenes.objects import scene_for
+
+
+def test_reference_speed_follows_what_the_motor_can_do_at_the_effort():
+    assert reference_speed(P.JOINT_TORQUE_AT_FULL_EFFORT) == pytest.approx(P.JOINT_VELOCITY_LIMIT)
+    kappa = C.effort_to_torque(20.0)
+    assert reference_speed(kappa) == pytest.approx(
+        P.REFERENCE_SPEED_SHARE * kappa / P.JOINT_MOTOR_DAMPING)
+    assert reference_speed(kappa) < P.JOINT_VELOCITY_LIMIT
+
+
+def test_the_holding_torque_keeps_the_grip_it_only_lowers_the_torque():
+    """After a close stalls on the can the driver drops to its holding torque; that
+    is not a new move, so the reference runs on and all four joints keep pressing
+    at the holding torque (a restarted reference left them nearly slack)."""
+    b = backends.create("bullet")
+    b.load(scene_for("soup_can"))
+    c = GripperController(b)
+    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    while not c.reports and b.time < 4.0:
+        c.step()
+    assert c.reports and c.reports[-1].stalled
+    hold = P.HOLDING_EFFORT_FRACTION * P.JOINT_TORQUE_AT_FULL_EFFORT
+    for _ in range(20):  # the first 0.2 s of holding, when a restart would show
+        c.step()
+        assert c.driver.setpoint.torque == pytest.approx(hold)
+        for tau in c.torques:
+            assert tau == pytest.approx(hold, rel=0.05)
+    b.close()
+
+
+def test_a_control_step_is_a_whole_number_of_physics_steps():
+    b = backends.create("bullet")
+    b.load(scene_for("empty"))
+    c = GripperController(b, period=0.0104)
+    assert c.substeps == 10 and c.period == pytest.approx(10 * b.timestep)
+    t0 = b.time
+    c.step()
+    assert b.time - t0 == pytest.approx(c.period)
+    with pytest.raises(ValueError):
+        GripperController(b, period=float("nan"))
+    b.close()
