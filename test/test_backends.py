@@ -184,6 +184,9 @@ def test_divergence_raises_a_typed_error(engine):
         b.check_finite((0.0, math.nan, 0.0, 0.0), (0.0,) * 4)
     with pytest.raises(PhysicsError):
         b.check_finite((0.0,) * 4, (0.0, P.DIVERGENCE_VELOCITY * 2, 0.0, 0.0))
+    with pytest.raises(PhysicsError):
+        b.check_finite((0.0,) * 4, (0.0, 0.0, math.nan, 0.0))  # max() would miss it
+    b.check_finite((0.0,) * 4, (0.0, -0.5 * P.DIVERGENCE_VELOCITY, 0.0, 0.0))  # fine
 
 
 def test_engine_position_servo_for_the_baseline(engine):

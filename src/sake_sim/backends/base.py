@@ -163,9 +163,10 @@ class Backend(abc.ABC):
     # --- helpers shared by the engines ------------------------------------
     def check_finite(self, positions, velocities):
         """Raises PhysicsError on NaN, infinities or exploding joint speeds (every step)."""
-        total = sum(positions)
+        total = sum(positions) + sum(velocities)
         limit = P.DIVERGENCE_VELOCITY
-        # NaN fails every comparison, and an infinity makes the sum one.
+        # NaN fails every comparison (max() may step over one: the sum does not), and
+        # an infinity makes the sum one.
         if not (-_HUGE < total < _HUGE and max(velocities) <= limit
                 and min(velocities) >= -limit):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
