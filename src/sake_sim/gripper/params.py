@@ -56,11 +56,12 @@ SPRING_REST_ANGLE = 0.0
 #: sags to ~60 deg. 0.04 N m holds them flat with margin.
 SPRING_PRELOAD = 0.04
 #: Viscous damping of the joints themselves, N m s/rad. SAKE's MuJoCo uses 0.05
-#: (HW). CHOSEN 0: while the servo is powered, its motor's back-EMF
-#: (JOINT_MOTOR_DAMPING, ~0.9) dwarfs any bearing damping, and a released
-#: finger is slowed by back-driving the servo's gears (SERVO_BACKDRIVE_FRICTION).
-#: (An explicit damping torque held over a control period would also be
-#: unstable on the finger's smallest inertia: dt b / I = 2.7 at 10 ms.)
+#: (HW). CHOSEN 0: while the servo is powered its motor holds the joint's speed
+#: (its back-EMF, JOINT_MOTOR_DAMPING ~0.44, makes it a velocity source; see
+#: servo.py), which dwarfs any bearing damping, and a released finger is slowed
+#: by back-driving the servo's gears (SERVO_BACKDRIVE_FRICTION). (Bullet could
+#: only add a damping torque held over a control period, which is unstable on
+#: the finger's smallest inertia once dt b / I > 2: b = 0.002 gives 2.7 at 10 ms.)
 JOINT_DAMPING = 0.0
 
 # --------------------------------------------------------------------------

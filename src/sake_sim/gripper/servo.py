@@ -30,6 +30,9 @@ back-drive friction (a servo's finger does not swing free at zero PWM).
 Because |tau| grows with the position error, a finger pushed back pushes harder
 (the law's stiffness), up to kappa. The implicit motor is what lets the law run
 at the control period (``CONTROL_PERIOD``) rather than every physics step.
+What it leaves out: a real motor at its torque limit still loses b qd of torque
+while it creeps, which damps slow motion; here the limit is flat, so an object
+held between two saturated fingers can rock (the comparison's jitter figure).
 """
 from sake_sim.gripper import params as P
 
