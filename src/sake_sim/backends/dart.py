@@ -169,6 +169,9 @@ class DartBackend(Backend):
             sk = self._make_object(spec)
             self._objects[spec.name] = sk
             self._sensed.addShapeFramesOf(sk.getBodyNode(0))
+        # The group's contents never change after load: update it once per sample
+        # rather than at each of the 12 ray casts (47 instead of 59 us a sample).
+        self._sensed.setAutomaticUpdate(False)
         self._rays_per_sensor = len(sensors.ray_segments()[0])
         self._ray_option = dart.collision.RaycastOption()  # closest hit only (the default)
         self._ray_result = dart.collision.RaycastResult()
@@ -324,6 +327,7 @@ class DartBackend(Backend):
     def proximity_distances(self):
         out = []
         group, option, result = self._sensed, self._ray_option, self._ray_result
+        group.update()
         n = self._rays_per_sensor
         for node, local in zip(self._sensor_nodes, self._ray_local):
             # getTransform() (world by default) is ~1.5 us cheaper than getWorldTransform()
