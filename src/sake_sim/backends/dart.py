@@ -237,6 +237,7 @@ class DartBackend(Backend):
         for (name, sk), xyz in zip(self._objects.items(), self.scene.placements(seed)):
             self.set_object_pose(name, xyz)
         self._world.setTime(0.0)
+        self._steps = 0
         self._torques = [0.0] * 4
         self._position_targets = None
         self._motor_limits = None
@@ -253,7 +254,7 @@ class DartBackend(Backend):
 
     @property
     def time(self):
-        return self._world.getTime()
+        return self._steps * self.timestep  # as World.getTime(), without a call into DART
 
     def step(self, n=1):
         self._aim_position_servo()
@@ -273,6 +274,7 @@ class DartBackend(Backend):
         w = self._world
         for _ in range(n):
             w.step(False)
+        self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
 
