@@ -13,7 +13,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Range
 from std_srvs.srv import Empty
 
-from rostest_helpers import FINGER_JOINTS, JointWatcher
+from rostest_helpers import FINGER_JOINTS, JointWatcher, action_client
 
 ACTION = "/ezgripper/main"
 
@@ -26,8 +26,7 @@ class DriverContract(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("driver_contract")
-        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
-        assert cls.client.wait_for_server(rospy.Duration(60)), "no action server " + ACTION
+        cls.client = action_client(ACTION)
         rospy.wait_for_service(ACTION + "/calibrate", timeout=60)
         cls.joints = JointWatcher()
         cls.joints.wait()

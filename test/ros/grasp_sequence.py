@@ -2,13 +2,14 @@
 """Grasp the soup can over ROS: close in torque mode, lift, hold, open."""
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from control_msgs.msg import GripperCommand, GripperCommandAction, GripperCommandGoal
+from control_msgs.msg import GripperCommand, GripperCommandGoal
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
+
+from rostest_helpers import action_client
 
 ACTION = "/ezgripper/main"
 
@@ -17,8 +18,7 @@ class GraspSequence(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("grasp_sequence")
-        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
-        assert cls.client.wait_for_server(rospy.Duration(60))
+        cls.client = action_client(ACTION)
         cls.pose = None
         rospy.Subscriber(ACTION + "/objects/soup_can", PoseStamped, cls._on_pose, queue_size=5)
         cls.lift = rospy.Publisher(ACTION + "/lift", Float64, queue_size=1, latch=True)

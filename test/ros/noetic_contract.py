@@ -2,15 +2,13 @@
 """Interface B (noetic-era driver): names, radians, feedback, the 3 s rule."""
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from control_msgs.msg import (GripperCommand, GripperCommandAction,
-                              GripperCommandActionGoal, GripperCommandGoal)
+from control_msgs.msg import GripperCommand, GripperCommandActionGoal, GripperCommandGoal
 from std_srvs.srv import Empty
 
-from rostest_helpers import JointWatcher
+from rostest_helpers import JointWatcher, action_client
 
 NS = "/ezgripper_single_mount"
 ACTION = NS + "/ezgripper_controller/gripper_cmd"
@@ -21,8 +19,7 @@ class NoeticContract(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("noetic_contract")
-        cls.client = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
-        assert cls.client.wait_for_server(rospy.Duration(60))
+        cls.client = action_client(ACTION)
         rospy.wait_for_service(ACTION + "/calibrate", timeout=30)
         cls.joints = JointWatcher(NS + "/joint_states")
         cls.joints.wait()

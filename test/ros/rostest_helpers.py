@@ -1,7 +1,9 @@
 """Helpers shared by the rostest nodes (clients of the simulated gripper)."""
 import math
 
+import actionlib
 import rospy
+from control_msgs.msg import GripperCommandAction
 from sensor_msgs.msg import JointState
 
 FINGER_JOINTS = ("left_ezgripper_knuckle_palm_L1_1", "left_ezgripper_knuckle_L1_L2_1",
@@ -34,8 +36,11 @@ class JointWatcher:
         return [msg.position[i] for i in idx]
 
 
-def sleep_sim(seconds):
-    rospy.sleep(seconds)
+def action_client(name, timeout=60.0):
+    """A GripperCommand action client for ``name``, once its server is up."""
+    client = actionlib.SimpleActionClient(name, GripperCommandAction)
+    assert client.wait_for_server(rospy.Duration(timeout)), "no action server " + name
+    return client
 
 
 def finite(x):

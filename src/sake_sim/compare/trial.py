@@ -9,7 +9,7 @@ import time
 
 from sake_sim import backends
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.gripper.controller import GripperController, ticks
 from sake_sim.gripper.driver import Goal
 from sake_sim.compare import metrics as M
 from sake_sim.model import names
@@ -65,13 +65,13 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     objs = [o.name for o in b.scene.objects]
     name = objs[0] if objs else None
     steps = [0]  # control periods
-    record_every = max(1, int(round(RECORD_PERIOD / c.period)))
-    contact_every = max(1, int(round(CONTACT_PERIOD / c.period)))
+    record_every = ticks(RECORD_PERIOD, c.period)
+    contact_every = ticks(CONTACT_PERIOD, c.period)
     max_pen = [0.0]
     first_contact = [None]
 
     def advance(seconds, stage, each=None):
-        n = max(1, int(round(seconds / c.period)))
+        n = ticks(seconds, c.period)
         for i in range(n):
             if each:
                 each(i)

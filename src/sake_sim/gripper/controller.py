@@ -27,6 +27,12 @@ from sake_sim.gripper.trajectory import MinimumJerk
 
 ACTUATIONS = ("algorithm1", "coupled")
 
+
+def ticks(seconds, period):
+    """How many whole ``period``s make ``seconds`` (at least one): the rate of things
+    done every so often in a loop that runs once per ``period``."""
+    return max(1, int(round(seconds / period)))
+
 #: Which joint of a finger follows the reference in each Algorithm 1 phase, and
 #: with what share of its derivatives (for the feed-forward of eq. 2).
 _FOLLOWS = {"close_base": (1.0, 0.0), "open_base": (1.0, 0.0), "close_tip": (0.0, 1.0),
@@ -44,7 +50,7 @@ class GripperController:
         if not (period > 0 and math.isfinite(period)):
             raise ValueError("control period must be positive, got %r" % (period,))
         self.backend = backend
-        self.substeps = max(1, int(round(period / backend.timestep)))
+        self.substeps = ticks(period, backend.timestep)
         self.period = self.substeps * backend.timestep
         self.driver = driver or Driver()
         self.actuation = actuation
@@ -59,7 +65,7 @@ class GripperController:
         self.torques = (0.0,) * 4
         self.sensor_distances = (math.inf,) * 4
         self.reports = []  # finished goals' reports, newest last, for the caller to pop
-        self._sensing_every = max(1, int(round(P.PROXIMITY_PERIOD / self.period)))
+        self._sensing_every = ticks(P.PROXIMITY_PERIOD, self.period)
         self._until_sensing = 0
         self._version = self.driver.setpoint.version
         self._active = False

@@ -33,6 +33,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
+from sake_sim.gripper.controller import ticks
 from sake_sim.gripper.driver import Outcome
 from sake_sim.model import names
 from sake_sim.pacing import Pacer
@@ -254,9 +255,9 @@ class SimNode:
     def loop(self):
         dt = self.sim.period
         rate = NOETIC_JOINT_STATE_RATE if self.interface == "noetic" else JOINT_STATE_RATE
-        js_every = max(1, int(round(1.0 / (rate * dt))))
-        diag_every = max(1, int(round(DIAGNOSTICS_PERIOD / dt)))
-        clock_every = max(1, int(round(1.0 / (self.clock_rate * dt))))
+        js_every = ticks(1.0 / rate, dt)
+        diag_every = ticks(DIAGNOSTICS_PERIOD, dt)
+        clock_every = ticks(1.0 / self.clock_rate, dt)
         pacer = Pacer(self.rate, self.sim.time, warn=lambda text: rospy.logwarn("sake_sim: " + text))
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
