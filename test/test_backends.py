@@ -104,6 +104,10 @@ def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
             assert not b.contacts()  # fired before touch
         else:
             assert math.isinf(d[0])
+        # A selection samples only the sensors asked for; the rest read NaN (not measured).
+        only = b.proximity_distances((0,))
+        assert only[0] == d[0] and all(math.isnan(x) for x in only[1:])
+        assert all(math.isnan(x) for x in b.proximity_distances(()))
 
 
 def test_contacts_are_reported_on_the_finger_links(grasps, engine):

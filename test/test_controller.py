@@ -1,4 +1,6 @@
 """The control loop's own rules, on a real engine (Bullet, the faster to load)."""
+import math
+
 import pytest
 
 from sake_sim import backends
@@ -47,4 +49,37 @@ def test_a_control_step_is_a_whole_number_of_physics_steps():
     assert b.time - t0 == pytest.approx(c.period)
     with pytest.raises(ValueError):
         GripperController(b, period=float("nan"))
+    b.close()
+
+
+def test_the_sensors_sampled_are_those_algorithm1_reads():
+    """Per finger the base's sensor until the base stops, then (from the very next
+    period) the tip's; the others are not sampled (NaN) unless sense_all asks."""
+    b = backends.create("bullet")
+    b.load(scene_for("soup_can"))
+    c = GripperController(b)
+    c.step()
+    assert c.sensors_read() == (0, 2)
+    d = c.sensor_distances
+    assert math.isinf(d[0]) and math.isinf(d[2]) and math.isnan(d[1]) and math.isnan(d[3])
+    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    while not c.fingers[0].base_stopped and b.time < 3.0:
+        c.step()
+    assert c.fingers[0].base_stopped
+    c.step()  # the next period samples the tip's sensor, whatever the sensing rate
+    assert 1 in c.sensors_read() and not math.isnan(c.sensor_distances[1])
+    assert math.isnan(c.sensor_distances[0])
+    c.sense_all = True
+    c.run(P.PROXIMITY_PERIOD)
+    assert not any(math.isnan(x) for x in c.sensor_distances)
+    b.close()
+
+
+def test_the_coupled_baseline_samples_no_sensor():
+    b = backends.create("bullet")
+    b.load(scene_for("soup_can"))
+    c = GripperController(b, actuation="coupled")
+    c.run(0.1)
+    assert c.sensors_read() == ()
+    assert all(math.isnan(x) for x in c.sensor_distances)
     b.close()

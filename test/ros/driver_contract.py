@@ -51,6 +51,13 @@ class DriverContract(unittest.TestCase):
         rng = rospy.wait_for_message(ACTION + "/proximity/left_ezgripper_prox_L1_1", Range,
                                      timeout=10)
         self.assertEqual(rng.header.frame_id, "left_ezgripper_prox_L1_1")
+        # A tip sensor is sampled for Algorithm 1 only once its base stopped: a
+        # subscriber makes the node sample it anyway, and it gets real readings.
+        tip = rospy.wait_for_message(ACTION + "/proximity/left_ezgripper_prox_L2_1", Range,
+                                     timeout=10)
+        for r in (rng, tip):
+            self.assertFalse(math.isnan(r.range))
+            self.assertTrue(math.isinf(r.range) or 0.0 <= r.range <= r.max_range)
 
     def test_02_joint_states_rate_and_names(self):
         msg = self.joints.wait()

@@ -13,6 +13,7 @@ import math
 
 from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf
+from sake_sim.model.names import ALL_SENSORS
 
 
 _HUGE = 1e9  # rad: any real joint sum is far below this
@@ -124,9 +125,11 @@ class Backend(abc.ABC):
         self._command_motors(velocities, limits)
 
     @abc.abstractmethod
-    def proximity_distances(self):
-        """Distance from each sensor's face to the nearest object along its ray, m
-        (``inf`` when nothing is within range); never the gripper itself."""
+    def proximity_distances(self, sensors=ALL_SENSORS):
+        """Distance from each sensor's face to the nearest object along its rays, m
+        (``inf`` when nothing is within range); never the gripper itself. A 4-tuple in
+        names.SENSORS order: only the sensors whose indices are in ``sensors`` are
+        sampled, the others read NaN (not measured, as REP 117's invalid reading)."""
 
     @abc.abstractmethod
     def contacts(self):

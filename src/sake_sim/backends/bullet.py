@@ -29,6 +29,8 @@ from pybullet_utils import bullet_client
 from sake_sim.backends.base import Backend, Contact, spring_torque
 from sake_sim.gripper import params as P
 from sake_sim.model import names, sensors
+from sake_sim.model.names import ALL_SENSORS
+from sake_sim.model.sensors import distance_from_fraction
 
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2
@@ -220,16 +222,17 @@ class BulletBackend(Backend):
                                            forces=[f * share for f in limits],
                                            physicsClientId=self._p._client)
 
-    def proximity_distances(self):
+    def proximity_distances(self, sensors=ALL_SENSORS):
         # rayTestBatch takes one parent link per call: one call per sensor link.
         cid = self._p._client
-        out = []
-        for starts, ends, link in self._rays:
+        out = [math.nan] * 4
+        for i in sensors:
+            starts, ends, link = self._rays[i]
             hits = pybullet.rayTestBatch(starts, ends, parentObjectUniqueId=self._gripper,
                                          parentLinkIndex=link, collisionFilterMask=_OBJECTS_GROUP,
                                          physicsClientId=cid)
             seen = [h[2] for h in hits if h[0] >= 0 and h[0] != self._gripper]
-            out.append(sensors.distance_from_fraction(min(seen)) if seen else math.inf)
+            out[i] = distance_from_fraction(min(seen)) if seen else math.inf
         return tuple(out)
 
     def contacts(self):

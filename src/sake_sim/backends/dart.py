@@ -16,6 +16,7 @@ the joint's motor drives it off (faster than a creep), until it is well inside. 
 reason (see load).
 """
 import math
+import operator
 
 import dartpy as dart
 import numpy as np
@@ -23,6 +24,8 @@ import numpy as np
 from sake_sim.backends.base import Backend, Contact
 from sake_sim.gripper import params as P
 from sake_sim.model import names, sensors
+from sake_sim.model.names import ALL_SENSORS
+from sake_sim.model.sensors import distance_from_fraction
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: A joint closer than this to a stop counts as sitting on it, rad (solver slop).
@@ -114,6 +117,7 @@ class DartBackend(Backend):
         dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
         self._lift_dof = dof_names.index(names.LIFT_JOINT)
+        self._pick_fingers = operator.itemgetter(*self._dof_index)  # a DOF list -> 4-tuple
         self._command_dofs = [self._lift_dof] + self._dof_index  # one setCommands per step
         for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
             rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
@@ -153,10 +157,12 @@ class DartBackend(Backend):
         w.addSkeleton(g)
 
         self._sensor_nodes = [g.getBodyNode(s) for s in names.SENSORS]
-        # Per sensor, a 4 x 2n matrix of homogeneous ray starts and ends (sensor frame),
-        # so one product per sensor puts all its rays in the world.
-        self._ray_local = [np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]).T
-                           for rays in sensors.ray_segments()]
+        # Per sensor, its body node and a 2n x 4 matrix of homogeneous ray starts then
+        # ends (sensor frame): one product with the node's transform puts all its rays
+        # in the world, as C-contiguous rows (handed to DART without a copy).
+        self._sensor_rays = [
+            (node, np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
+            for node, rays in zip(self._sensor_nodes, sensors.ray_segments())]
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
         # Rays always go through Bullet's detector (the only one of DART's four that
@@ -257,7 +263,8 @@ class DartBackend(Backend):
         return self._steps * self.timestep  # as World.getTime(), without a call into DART
 
     def step(self, n=1):
-        self._aim_position_servo()
+        if self._position_targets is not None:
+            self._aim_position_servo()
         g = self._gripper
         velocities, limits = self._motors
         g.setCommands(self._command_dofs,
@@ -296,10 +303,8 @@ class DartBackend(Backend):
 
     def _read_state(self):
         q = self._gripper.getPositions().tolist()
-        qd = self._gripper.getVelocities().tolist()
-        a, b, c, d = self._dof_index
-        self._q = (q[a], q[b], q[c], q[d])
-        self._qd = (qd[a], qd[b], qd[c], qd[d])
+        self._q = self._pick_fingers(q)
+        self._qd = self._pick_fingers(self._gripper.getVelocities().tolist())
         self._lift_q = q[self._lift_dof]
 
     # --- gripper ------------------------------------------------------------
@@ -326,21 +331,23 @@ class DartBackend(Backend):
     def _command_motors(self, velocities, max_torques):
         self._motors = (tuple(velocities), tuple(max_torques))  # sent by step(), in one call
 
-    def proximity_distances(self):
-        out = []
-        group, option, result = self._sensed, self._ray_option, self._ray_result
-        group.update()
+    def proximity_distances(self, sensors=ALL_SENSORS):
+        out = [math.nan] * 4
+        option, result = self._ray_option, self._ray_result
+        self._sensed.update()
+        raycast = self._sensed.raycast
         n = self._rays_per_sensor
-        for node, local in zip(self._sensor_nodes, self._ray_local):
+        for i in sensors:
+            node, local = self._sensor_rays[i]
             # getTransform() (world by default) is ~1.5 us cheaper than getWorldTransform()
-            world = (node.getTransform().matrix() @ local)[:3].T  # starts, then ends
+            world = local @ node.getTransform().matrix()[:3].T  # rows: starts, then ends
             best = math.inf
             for k in range(n):
-                if group.raycast(world[k], world[n + k], option, result):  # result is reset
+                if raycast(world[k], world[n + k], option, result):  # result is reset
                     f = result.mRayHits[0].mFraction
                     if f < best:
                         best = f
-            out.append(sensors.distance_from_fraction(best) if best < math.inf else math.inf)
+            out[i] = distance_from_fraction(best) if best < math.inf else math.inf
         return tuple(out)
 
     def contacts(self):

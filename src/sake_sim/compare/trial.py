@@ -59,6 +59,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     b.reset(seed)
     c = GripperController(b, servo_form=servo_form, actuation=actuation)
     rec = Recorder(palm_clearance) if record else None
+    c.sense_all = record  # a record shows all four sensors, not only those Algorithm 1 reads
     m = {"object": obj, "engine": engine, "seed": seed, "actuation": actuation,
          "timestep": b.timestep, "control_period": c.period, "palm_clearance": palm_clearance}
     m.update({k: v for k, v in engine_options.items()})

@@ -24,6 +24,7 @@ from sake_sim.gripper.algorithm1 import FingerUnderactuation
 from sake_sim.gripper.driver import Driver, Mode
 from sake_sim.gripper.servo import ServoLaw, motor_command
 from sake_sim.gripper.trajectory import MinimumJerk
+from sake_sim.model.names import ALL_SENSORS
 
 ACTUATIONS = ("algorithm1", "coupled")
 
@@ -32,6 +33,10 @@ def ticks(seconds, period):
     """How many whole ``period``s make ``seconds`` (at least one): the rate of things
     done every so often in a loop that runs once per ``period``."""
     return max(1, int(round(seconds / period)))
+
+#: The sensors Algorithm 1 reads, by whether each finger's base has stopped (one
+#: shared tuple per case: the controller compares them by identity).
+_READ = {False: {False: (0, 2), True: (0, 3)}, True: {False: (1, 2), True: (1, 3)}}
 
 #: Which joint of a finger follows the reference in each Algorithm 1 phase, and
 #: with what share of its derivatives (for the feed-forward of eq. 2).
@@ -63,7 +68,11 @@ class GripperController:
         self._lifting = False
         self.targets = (0.0,) * 4
         self.torques = (0.0,) * 4
-        self.sensor_distances = (math.inf,) * 4
+        self.sensor_distances = (math.nan,) * 4  # m; NaN: not sampled (see sensors_read)
+        #: Sample all four sensors, not only those Algorithm 1 reads (the ROS node sets it
+        #: while its Range topics have subscribers; a recorded trial sets it).
+        self.sense_all = False
+        self._sampled = ()
         self.reports = []  # finished goals' reports, newest last, for the caller to pop
         self._sensing_every = ticks(P.PROXIMITY_PERIOD, self.period)
         self._until_sensing = 0
@@ -75,6 +84,19 @@ class GripperController:
     def tendon(self):
         """The closure the servo reads, rad."""
         return C.tendon_closure(self.backend.joint_positions())
+
+    def sensors_read(self):
+        """Indices (names.SENSORS) of the sensors to sample: those Algorithm 1 reads in
+        its next step, or all four with ``sense_all``. Per finger that is one sensor:
+        the base's until the base has stopped (PAPER Alg. 1 line 17), then the tip's
+        (line 19); the coupled baseline reads none. Ray casts are the stack's largest
+        cost, and a sensor nobody reads is not sampled."""
+        if self.sense_all:
+            return ALL_SENSORS
+        if self.actuation == "coupled":
+            return ()
+        f1, f2 = self.fingers
+        return _READ[f1.base_stopped][f2.base_stopped]
 
     def sensors_firing(self):
         r = P.PROXIMITY_RANGE
@@ -97,10 +119,14 @@ class GripperController:
             self._on_new_setpoint(sp, t, q, tendon)
         # The servo's command holds for the whole period: aim at the reference's middle.
         new_pos, vel, acc = ref.sample(t + 0.5 * self.period)
+        # The sensors sample at their own rate, and at once when Algorithm 1 starts
+        # reading another one (a base stopped: its tip's sensor is needed now).
         self._until_sensing -= 1
-        if self._until_sensing <= 0:  # the sensors sample at their own rate
+        read = self.sensors_read()
+        if self._until_sensing <= 0 or read is not self._sampled:
             self._until_sensing = self._sensing_every
-            self.sensor_distances = b.proximity_distances()
+            self._sampled = read
+            self.sensor_distances = b.proximity_distances(read)
         if self._lifting:
             lift = self.lift_reference  # aim at where it is now, at its mean speed this period
             here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
@@ -127,16 +153,19 @@ class GripperController:
         w1b, w1t = _FOLLOWS[f1.phase]
         w2b, w2t = _FOLLOWS[f2.phase]
         self.targets = (b1, t1, b2, t2)
-        self.torques = tuple(self.servo.torques(
+        self.torques = torques = tuple(self.servo.torques(
             self.targets, (w1b * vel, w1t * vel, w2b * vel, w2t * vel),
             (w1b * acc, w1t * acc, w2b * acc, w2t * acc), q, qd, sp.torque, self.period))
-        # A servo's goal lies inside its range, so its motor never drives a joint into
-        # a stop: within the period it at most reaches it.
+        # Each PWM command drives its motor (servo.motor_command). A servo's goal lies
+        # inside its range, so its motor never drives a joint into a stop: within the
+        # period it at most reaches it.
         T, lo, hi = self.period, P.JOINT_LOWER, P.JOINT_UPPER
-        motors = [motor_command(tau) for tau in self.torques]
-        self.backend.set_joint_motors(
-            [min(max(v, (lo - qj) / T), (hi - qj) / T) for (v, _), qj in zip(motors, q)],
-            [f for _, f in motors])
+        speeds, limits = [], []
+        for tau, qj in zip(torques, q):
+            v, f = motor_command(tau)
+            speeds.append(min(max(v, (lo - qj) / T), (hi - qj) / T))
+            limits.append(f)
+        self.backend.set_joint_motors(speeds, limits)
 
     def _on_new_setpoint(self, sp, t, q, tendon):
         if sp.mode == Mode.RELEASED:
@@ -167,7 +196,8 @@ class GripperController:
         self._lifting = True
 
     def mean_torque(self):
-        return sum(abs(x) for x in self.torques) / 4.0
+        a, b, c, d = self.torques
+        return 0.25 * (abs(a) + abs(b) + abs(c) + abs(d))
 
     def run(self, seconds):
         """Steps for ``seconds`` of simulated time (whole control periods)."""

@@ -29,4 +29,6 @@ def sensor_of(finger, segment):
 FINGER_JOINTS = tuple(joint_of(f, s) for f in FINGERS for s in SEGMENTS)
 FINGER_LINKS = tuple(link_of(f, s) for f in FINGERS for s in SEGMENTS)
 SENSORS = tuple(sensor_of(f, s) for f in FINGERS for s in SEGMENTS)
+#: Indices of every proximity sensor in SENSORS (a sensor selection: all of them).
+ALL_SENSORS = tuple(range(len(SENSORS)))
 GRIPPER_LINKS = (PALM_LINK,) + FINGER_LINKS

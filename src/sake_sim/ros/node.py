@@ -8,7 +8,8 @@ Per gripper ``<name>`` of ``~grippers`` (default ``{main: [1]}``):
 
 plus what ROS users expect of a simulator: ``/clock`` (sim time),
 ``joint_states`` at 100 Hz, ``robot_description``, the four proximity
-sensors as sensor_msgs/Range on ``<base>/proximity/<frame>``,
+sensors as sensor_msgs/Range on ``<base>/proximity/<frame>`` (all four are
+sampled while any of them has a subscriber, else only those Algorithm 1 reads),
 ``<base>/lift`` (std_msgs/Float64, m) to move the mount and the objects'
 poses on ``<base>/objects/<object>`` (geometry_msgs/PoseStamped, frame
 ``world``), where ``<base>`` is the gripper's action name.
@@ -297,7 +298,12 @@ class SimNode:
                 lift = b.lift_position()
                 dist = g.controller.sensor_distances
                 poses = {name: b.object_pose(name) for name in ep.objects}
+            # Sensors are sampled only for Algorithm 1 unless a Range topic is listened to
+            # (a lazy publisher); a sensor not sampled yet (NaN) is not published.
+            g.controller.sense_all = any(pub.get_num_connections() > 0 for pub in ep.ranges)
             for pub, frame, d in zip(ep.ranges, names.SENSORS, dist):
+                if math.isnan(d):
+                    continue
                 r = Range(radiation_type=Range.INFRARED, field_of_view=0.0,
                           min_range=0.0, max_range=P.PROXIMITY_RANGE,
                           range=d if d <= P.PROXIMITY_RANGE else math.inf)
