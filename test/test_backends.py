@@ -126,6 +126,16 @@ def test_contacts_are_reported_on_the_finger_links(grasps, engine):
             assert ct.normal_force is not None and ct.normal_force >= 0.0
 
 
+def test_sampling_every_sensor_changes_nothing_algorithm1_sees(grasps, engine):
+    """A recorded trial samples all four sensors (sense_all), an unrecorded one only
+    those Algorithm 1 reads: the grasp must be the same, to the last bit."""
+    recorded, _ = grasps[engine]
+    lean, _ = run_trial("soup_can", engine, seed=0)
+    wall = {"real_time_factor", "steps_per_s"}
+    assert {k: v for k, v in lean.items() if k not in wall} == \
+        {k: v for k, v in recorded.items() if k not in wall}
+
+
 def test_same_seed_same_trajectory(engine):
     runs = []
     for _ in range(2):

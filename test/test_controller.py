@@ -72,6 +72,7 @@ def test_the_sensors_sampled_are_those_algorithm1_reads():
     c.sense_all = True
     c.run(P.PROXIMITY_PERIOD)
     assert not any(math.isnan(x) for x in c.sensor_distances)
+    assert 1 in c.sensors_read() and 0 not in c.sensors_read()  # what Algorithm 1 reads
     b.close()
 
 

@@ -72,7 +72,7 @@ class GripperController:
         #: Sample all four sensors, not only those Algorithm 1 reads (the ROS node sets it
         #: while its Range topics have subscribers; a recorded trial sets it).
         self.sense_all = False
-        self._sampled = ()
+        self._read = ()
         self.reports = []  # finished goals' reports, newest last, for the caller to pop
         self._sensing_every = ticks(P.PROXIMITY_PERIOD, self.period)
         self._until_sensing = 0
@@ -86,13 +86,11 @@ class GripperController:
         return C.tendon_closure(self.backend.joint_positions())
 
     def sensors_read(self):
-        """Indices (names.SENSORS) of the sensors to sample: those Algorithm 1 reads in
-        its next step, or all four with ``sense_all``. Per finger that is one sensor:
-        the base's until the base has stopped (PAPER Alg. 1 line 17), then the tip's
+        """Indices (names.SENSORS) of the sensors Algorithm 1 reads in its next step,
+        the only ones sampled unless ``sense_all``. Per finger that is one sensor: the
+        base's until the base has stopped (PAPER Alg. 1 line 17), then the tip's
         (line 19); the coupled baseline reads none. Ray casts are the stack's largest
         cost, and a sensor nobody reads is not sampled."""
-        if self.sense_all:
-            return ALL_SENSORS
         if self.actuation == "coupled":
             return ()
         f1, f2 = self.fingers
@@ -109,10 +107,11 @@ class GripperController:
         qd = b.joint_velocities()
         tendon = C.tendon_closure(q)
         ref = self.reference
-        report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
-                                    ref.finished(t))
-        if report is not None:
-            self.reports.append(report)
+        if self.driver.waiting:  # else there is no goal to finish
+            report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
+                                        ref.finished(t))
+            if report is not None:
+                self.reports.append(report)
         sp = self.driver.setpoint
         if sp.version != self._version:
             self._version = sp.version
@@ -121,12 +120,13 @@ class GripperController:
         new_pos, vel, acc = ref.sample(t + 0.5 * self.period)
         # The sensors sample at their own rate, and at once when Algorithm 1 starts
         # reading another one (a base stopped: its tip's sensor is needed now).
+        # sense_all adds sensors, never samples: what Algorithm 1 reads stays the same.
         self._until_sensing -= 1
         read = self.sensors_read()
-        if self._until_sensing <= 0 or read is not self._sampled:
+        if self._until_sensing <= 0 or read is not self._read:
             self._until_sensing = self._sensing_every
-            self._sampled = read
-            self.sensor_distances = b.proximity_distances(read)
+            self._read = read
+            self.sensor_distances = b.proximity_distances(ALL_SENSORS if self.sense_all else read)
         if self._lifting:
             lift = self.lift_reference  # aim at where it is now, at its mean speed this period
             here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
@@ -163,7 +163,8 @@ class GripperController:
         speeds, limits = [], []
         for tau, qj in zip(torques, q):
             v, f = motor_command(tau)
-            speeds.append(min(max(v, (lo - qj) / T), (hi - qj) / T))
+            v_lo, v_hi = (lo - qj) / T, (hi - qj) / T
+            speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
             limits.append(f)
         self.backend.set_joint_motors(speeds, limits)
 

@@ -141,6 +141,11 @@ class Driver:
     def busy(self):
         return self._move is not None
 
+    @property
+    def waiting(self):
+        """A goal runs or a calibration's opening is due: update() has something to decide."""
+        return self._move is not None or self._calibration_until is not None
+
     def _set(self, mode, closure, torque):
         sp = self.setpoint
         self.setpoint = Setpoint(mode, closure, torque, sp.version + 1)

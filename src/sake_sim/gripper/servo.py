@@ -41,7 +41,8 @@ FORMS = ("standard", "literal")
 
 def motor_command(tau, damping=P.JOINT_MOTOR_DAMPING, friction=P.SERVO_BACKDRIVE_FRICTION):
     """The motor a PWM command ``tau`` (N m of stall torque) makes: (speed rad/s, torque limit N m)."""
-    return tau / damping, max(abs(tau), friction)
+    limit = tau if tau >= 0.0 else -tau
+    return tau / damping, limit if limit > friction else friction
 
 
 class ServoLaw:
@@ -80,13 +81,13 @@ class ServoLaw:
             i_limit = min(kappa, self.integral_limit) / ki if ki > 0.0 else 0.0
             for j in range(self.n):
                 e = q_ref[j] - q[j]
-                u = (kff1 * qd_ref[j] + kff2 * qdd_ref[j] + kp * e + ki * integral[j]
-                     + kd * (qd_ref[j] - qd[j]))
+                vr = qd_ref[j]
+                i = integral[j]
+                u = kff1 * vr + kff2 * qdd_ref[j] + kp * e + ki * i + kd * (vr - qd[j])
                 # Anti-windup: integrate only while it does not push further into saturation.
-                if not ((u > kappa or u < -kappa) and (u > 0) == (e > 0)):
-                    integral[j] += e * dt
-                if ki > 0.0:
-                    integral[j] = max(-i_limit, min(i_limit, integral[j]))
+                if -kappa <= u <= kappa or (u > 0) != (e > 0):
+                    i += e * dt
+                integral[j] = i_limit if i > i_limit else -i_limit if i < -i_limit else i
                 out[j] = kappa if u > kappa else -kappa if u < -kappa else u  # eq. 1
             return out
         for j in range(self.n):
