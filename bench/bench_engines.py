@@ -8,9 +8,12 @@ while the gripper holds the lifted can:
   * engine, 10 ms calls  - the same steps as the stack makes them: one
                            stepSimulation with 10 substeps / ten World.step calls;
   * stack                - GripperController.step(): driver, min-jerk reference,
-                           Algorithm 1, servo law, motor commands, proximity sensors,
-                           spring torques and state reads, and the engine's steps.
-Each round times the three back to back (STEPS physics steps each); figures
+                           Algorithm 1, servo law, motor commands, proximity sensors
+                           (those Algorithm 1 reads: the two tips' while holding),
+                           spring torques and state reads, and the engine's steps;
+  * stack, all sensors   - the same with all four sensors sampled (sense_all, as the
+                           ROS node does while its Range topics have subscribers).
+Each round times the four back to back (STEPS physics steps each); figures
 are medians over ROUNDS, and "stack cost" is the median over rounds of the
 stack's time per step over the faster engine figure of the same round (this
 shared machine's speed drifts by tens of percent within a minute). Then whole grasp episodes (the paper's sequence, through
@@ -68,17 +71,22 @@ def per_step_us(fn, calls, steps_per_call):
 
 def measure(engine, rounds, steps):
     """Medians over rounds of (engine 1 ms us/step, engine n-step us/step, stack us/step,
-    stack / faster engine): each round times the three back to back, so the ratio
-    compares figures taken within a fraction of a second of each other."""
+    stack / faster engine, stack with all sensors us/step, that / faster engine): each
+    round times the four back to back, so the ratios compare figures taken within a
+    fraction of a second of each other."""
     b, c = holding(engine)
     n = c.substeps
     rows = []
     for _ in range(rounds):
         stack = per_step_us(c.step, steps // n, n)
+        c.sense_all = True
+        stack_all = per_step_us(c.step, steps // n, n)
+        c.sense_all = False
         e1 = per_step_us(engine_call(b, 1), steps, 1)
         en = per_step_us(engine_call(b, n), steps // n, n)
         c.step()  # back to the stack's own commands and substeps
-        rows.append((e1, en, stack, stack / min(e1, en)))
+        fastest = min(e1, en)
+        rows.append((e1, en, stack, stack / fastest, stack_all, stack_all / fastest))
     held = b.object_pose("soup_can")[0][2] > 0.12
     b.close()
     return [statistics.median(col) for col in zip(*rows)], held
@@ -91,14 +99,16 @@ def main():
     ap.add_argument("--episodes", type=int, default=3)
     args = ap.parse_args()
     print("| engine | engine, 1 ms calls (us/step) | engine, 10 ms calls (us/step) | "
-          "full stack (us/step) | stack cost over engine | grasp episode (x real time) |")
-    print("|---|---|---|---|---|---|")
+          "full stack (us/step) | stack cost over engine | stack, all four sensors "
+          "(us/step) | its cost | grasp episode (x real time) |")
+    print("|---|---|---|---|---|---|---|---|")
     for engine in backends.ENGINES:
-        (e1, en, stack, ratio), held = measure(engine, args.rounds, args.steps)
+        (e1, en, stack, ratio, stack_all, ratio_all), held = measure(
+            engine, args.rounds, args.steps)
         rtf = statistics.median(run_trial("soup_can", engine, seed=s)[0]["real_time_factor"]
                                 for s in range(args.episodes))
-        print("| %s | %.1f | %.1f | %.1f | %+.0f %% | %.1f |%s" % (
-            engine, e1, en, stack, 100 * (ratio - 1), rtf,
+        print("| %s | %.1f | %.1f | %.1f | %+.0f %% | %.1f | %+.0f %% | %.1f |%s" % (
+            engine, e1, en, stack, 100 * (ratio - 1), stack_all, 100 * (ratio_all - 1), rtf,
             "" if held else " (can dropped!)"))
 
 
