@@ -119,6 +119,7 @@ class DartBackend(Backend):
         self._lift_dof = dof_names.index(names.LIFT_JOINT)
         self._pick_fingers = operator.itemgetter(*self._dof_index)  # a DOF list -> 4-tuple
         self._command_dofs = [self._lift_dof] + self._dof_index  # one setCommands per step
+        self._commands = np.zeros(len(self._command_dofs))
         for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
             rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
             j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
@@ -267,8 +268,10 @@ class DartBackend(Backend):
             self._aim_position_servo()
         g = self._gripper
         velocities, limits = self._motors
-        g.setCommands(self._command_dofs,
-                      np.array((self.lift_velocity(self._lift_q),) + velocities))
+        commands = self._commands  # lift, then the four finger motors
+        commands[0] = self.lift_velocity(self._lift_q)
+        commands[1:] = velocities
+        g.setCommands(self._command_dofs, commands)
         if limits != self._motor_limits:
             self._motor_limits = limits
             f = np.array(limits)

@@ -105,17 +105,16 @@ class GripperController:
         t = b.time
         q = b.joint_positions()
         qd = b.joint_velocities()
-        tendon = C.tendon_closure(q)
         ref = self.reference
         if self.driver.waiting:  # else there is no goal to finish
-            report = self.driver.update(t, tendon, self.mean_torque(), ref.sample(t)[0],
-                                        ref.finished(t))
+            report = self.driver.update(t, C.tendon_closure(q), self.mean_torque(),
+                                        ref.sample(t)[0], ref.finished(t))
             if report is not None:
                 self.reports.append(report)
         sp = self.driver.setpoint
         if sp.version != self._version:
             self._version = sp.version
-            self._on_new_setpoint(sp, t, q, tendon)
+            self._on_new_setpoint(sp, t, q, C.tendon_closure(q))
         # The servo's command holds for the whole period: aim at the reference's middle.
         new_pos, vel, acc = ref.sample(t + 0.5 * self.period)
         # The sensors sample at their own rate, and at once when Algorithm 1 starts
