@@ -89,7 +89,8 @@ PROXIMITY_RAY_INSET = 0.001
 #: a face moving at the reference's top speed (JOINT_VELOCITY_LIMIT, at most
 #: 5 cm from its joint) travels < 4 mm per 20 ms sample, inside the range, so a
 #: sensor still fires before touch. The ray casts are the stack's largest cost
-#: (12 rays, ~30 us on Bullet and ~50 us on DART per sample): 50 Hz halves it.
+#: (3 rays a sensor; ~40 us a sample of all four on DART, hot): 50 Hz halves it,
+#: and only the sensors Algorithm 1 reads are sampled (controller.sensors_read).
 PROXIMITY_PERIOD = 0.02
 
 # --------------------------------------------------------------------------

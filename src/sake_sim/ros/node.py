@@ -300,9 +300,10 @@ class SimNode:
                 poses = {name: b.object_pose(name) for name in ep.objects}
             # Sensors are sampled only for Algorithm 1 unless a Range topic is listened to
             # (a lazy publisher); a sensor not sampled yet (NaN) is not published.
-            g.controller.sense_all = any(pub.get_num_connections() > 0 for pub in ep.ranges)
-            for pub, frame, d in zip(ep.ranges, names.SENSORS, dist):
-                if math.isnan(d):
+            listened = [pub.get_num_connections() > 0 for pub in ep.ranges]
+            g.controller.sense_all = any(listened)
+            for pub, frame, d, on in zip(ep.ranges, names.SENSORS, dist, listened):
+                if not on or math.isnan(d):
                     continue
                 r = Range(radiation_type=Range.INFRARED, field_of_view=0.0,
                           min_range=0.0, max_range=P.PROXIMITY_RANGE,
