@@ -34,8 +34,9 @@ def ticks(seconds, period):
     done every so often in a loop that runs once per ``period``."""
     return max(1, int(round(seconds / period)))
 
-#: The sensors Algorithm 1 reads, by whether each finger's base has stopped (one
-#: shared tuple per case: the controller compares them by identity).
+#: The sensors Algorithm 1 reads (indices in names.SENSORS: base 1, tip 1, base 2,
+#: tip 2), by whether each finger's base has stopped; one shared tuple per case,
+#: as the controller compares them by identity.
 _READ = {False: {False: (0, 2), True: (0, 3)}, True: {False: (1, 2), True: (1, 3)}}
 
 #: Which joint of a finger follows the reference in each Algorithm 1 phase, and
