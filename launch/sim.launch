@@ -14,7 +14,7 @@
   <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
 
   <param name="/use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift.urdf"/>
+  <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift_description.urdf"/>
 
   <!-- interface A: node "ezgripper", action /ezgripper/<name> -->
   <node if="$(eval arg('interface') == 'driver')" name="ezgripper" pkg="sake_sim"

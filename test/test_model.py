@@ -15,6 +15,22 @@ def test_committed_urdfs_are_up_to_date():
     assert build_urdf.main(["--check"]) == 0, "run: python -m sake_sim.model.build_urdf"
 
 
+def test_robot_description_is_the_simulated_model_with_an_inertia_free_root():
+    """KDL (robot_state_publisher) warns about a root link with an inertia; the
+    engines load the model whose root has one. Otherwise the two are the same."""
+    sim = ET.parse(build_urdf.ON_LIFT_URDF).getroot()
+    ros = ET.parse(build_urdf.DESCRIPTION_URDF).getroot()
+    root = {l.get("name"): l for l in ros.findall("link")}[names.MOUNT_LINK]
+    assert root.find("inertial") is None
+    sim_root = {l.get("name"): l for l in sim.findall("link")}[names.MOUNT_LINK]
+    assert sim_root.find("inertial") is not None
+    sim_root.remove(sim_root.find("inertial"))
+
+    def elements(tree):
+        return [(e.tag, sorted(e.attrib.items())) for e in tree.iter()]
+    assert elements(sim) == elements(ros)
+
+
 def test_joint_names_frames_and_limits_are_sakes():
     root = ET.parse(build_urdf.GRIPPER_URDF).getroot()
     joints = {j.get("name"): j for j in root.findall("joint")}

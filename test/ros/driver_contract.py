@@ -38,7 +38,11 @@ class DriverContract(unittest.TestCase):
 
     def test_01_names_and_topics(self):
         self.assertTrue(rospy.get_param("/use_sim_time"))
-        self.assertIn("<robot", rospy.get_param("/robot_description"))
+        description = rospy.get_param("/robot_description")
+        self.assertIn('<robot name="ezgripper_on_lift">', description)
+        # an inertia-free root link, so robot_state_publisher's KDL does not warn
+        mount = description.split('<link name="left_ezgripper_mount">')[1].split("</link>")[0]
+        self.assertNotIn("<inertial>", mount)
         c1 = rospy.wait_for_message("/clock", Clock, timeout=10).clock
         rospy.sleep(0.2)
         c2 = rospy.wait_for_message("/clock", Clock, timeout=10).clock

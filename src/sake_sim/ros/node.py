@@ -36,7 +36,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import ticks
 from sake_sim.gripper.driver import Outcome
-from sake_sim.model import names
+from sake_sim.model import build_urdf, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import interface
 from sake_sim.scenes import objects
@@ -187,7 +187,7 @@ class SimNode:
         self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules,
                               calibration_duration=calibration)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
-            with open(next(iter(self.sim.grippers.values())).backend.urdf_path) as f:
+            with open(build_urdf.DESCRIPTION_URDF) as f:
                 rospy.set_param("robot_description", f.read())
         self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
