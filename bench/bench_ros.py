@@ -20,6 +20,8 @@ import sys
 import tempfile
 import time
 
+from sake_sim import backends
+
 
 def free_port():
     with socket.socket() as s:
@@ -122,7 +124,7 @@ def main():
           "sim (ms) | joint_states rate (Hz) | jitter (ms, sd) | largest gap (ms) | "
           "unpaced (x real time) |")
     print("|---|---|---|---|---|---|---|---|")
-    for engine in ("bullet", "dart"):
+    for engine in backends.ENGINES:
         paced = client_run(engine, 1.0, args.goals)
         unpaced = client_run(engine, 0, args.goals)
         print("| %s | %.1f | %.1f | %.0f | %.1f | %.2f | %.1f | %.1f |" % (

@@ -157,13 +157,15 @@ class DartBackend(Backend):
                     sn.getDynamicsAspect().setFrictionCoeff(P.FINGER_FRICTION)
         w.addSkeleton(g)
 
-        self._sensor_nodes = [g.getBodyNode(s) for s in names.SENSORS]
         # Per sensor, its body node and a 2n x 4 matrix of homogeneous ray starts then
         # ends (sensor frame): one product with the node's transform puts all its rays
         # in the world, as C-contiguous rows (handed to DART without a copy).
+        segments = sensors.ray_segments()
+        self._rays_per_sensor = len(segments[0])
         self._sensor_rays = [
-            (node, np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
-            for node, rays in zip(self._sensor_nodes, sensors.ray_segments())]
+            (g.getBodyNode(sensor),
+             np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
+            for sensor, rays in zip(names.SENSORS, segments)]
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
         # Rays always go through Bullet's detector (the only one of DART's four that
@@ -179,7 +181,6 @@ class DartBackend(Backend):
         # The group's contents never change after load: update it once per sample
         # rather than at each of the 12 ray casts (47 instead of 59 us a sample).
         self._sensed.setAutomaticUpdate(False)
-        self._rays_per_sensor = len(sensors.ray_segments()[0])
         self._ray_option = dart.collision.RaycastOption()  # closest hit only (the default)
         self._ray_result = dart.collision.RaycastResult()
         self.reset(0)

@@ -34,10 +34,8 @@ def ticks(seconds, period):
     done every so often in a loop that runs once per ``period``."""
     return max(1, int(round(seconds / period)))
 
-#: The sensors Algorithm 1 reads (indices in names.SENSORS: base 1, tip 1, base 2,
-#: tip 2), by whether each finger's base has stopped; one shared tuple per case,
-#: as the controller compares them by identity.
-_READ = {False: {False: (0, 2), True: (0, 3)}, True: {False: (1, 2), True: (1, 3)}}
+#: Every sensor's reading when none is sampled (Backend.proximity_distances' NaN).
+_NOT_SAMPLED = (math.nan,) * len(ALL_SENSORS)
 
 #: Which joint of a finger follows the reference in each Algorithm 1 phase, and
 #: with what share of its derivatives (for the feed-forward of eq. 2).
@@ -69,7 +67,7 @@ class GripperController:
         self._lifting = False
         self.targets = (0.0,) * 4
         self.torques = (0.0,) * 4
-        self.sensor_distances = (math.nan,) * 4  # m; NaN: not sampled (see sensors_read)
+        self.sensor_distances = _NOT_SAMPLED  # m; NaN: not sampled (see sensors_read)
         #: Sample all four sensors, not only those Algorithm 1 reads (the ROS node sets it
         #: while its Range topics have subscribers; a recorded trial sets it).
         self.sense_all = False
@@ -94,8 +92,8 @@ class GripperController:
         cost, and a sensor nobody reads is not sampled."""
         if self.actuation == "coupled":
             return ()
-        f1, f2 = self.fingers
-        return _READ[f1.base_stopped][f2.base_stopped]
+        f1, f2 = self.fingers  # names.SENSORS order: base 1, tip 1, base 2, tip 2
+        return (1 if f1.base_stopped else 0, 3 if f2.base_stopped else 2)
 
     def sensors_firing(self):
         r = P.PROXIMITY_RANGE
@@ -123,10 +121,11 @@ class GripperController:
         # sense_all adds sensors, never samples: what Algorithm 1 reads stays the same.
         self._until_sensing -= 1
         read = self.sensors_read()
-        if self._until_sensing <= 0 or read is not self._read:
+        if self._until_sensing <= 0 or read != self._read:
             self._until_sensing = self._sensing_every
             self._read = read
-            self.sensor_distances = b.proximity_distances(ALL_SENSORS if self.sense_all else read)
+            sampled = ALL_SENSORS if self.sense_all else read
+            self.sensor_distances = b.proximity_distances(sampled) if sampled else _NOT_SAMPLED
         if self._lifting:
             lift = self.lift_reference  # aim at where it is now, at its mean speed this period
             here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
