@@ -3,6 +3,7 @@ import pytest
 
 from sake_sim.gripper import params as P
 from sake_sim.gripper.algorithm1 import FingerUnderactuation
+from sake_sim.gripper.tendon import BASE_WEIGHT as WB, TIP_WEIGHT as WT, finger_closure
 
 
 def closing_finger(base=0.0, tip=0.0):
@@ -14,7 +15,7 @@ def closing_finger(base=0.0, tip=0.0):
 def test_closing_without_contact_moves_the_base_only():  # line 26
     f = closing_finger()
     base, tip = f.step(0.5, 0.45, 0.0, False, False)
-    assert (base, tip) == (0.5, 0.0)
+    assert (base, tip) == (pytest.approx(0.5 / WB), 0.0)  # the base takes the whole closure
     assert f.phase == "close_base"
 
 
@@ -22,21 +23,24 @@ def test_base_sensor_hands_the_closure_to_the_tip():  # lines 17-18
     f = closing_finger()
     f.step(0.6, 0.58, 0.0, False, False)
     base, tip = f.step(0.9, 0.6, 0.0, True, False)
-    assert base == 0.6  # the base keeps its target
-    assert tip == pytest.approx(0.9 - 0.6)  # newPos - posOfBase (measured)
+    assert base == pytest.approx(0.6 / WB)  # the base keeps its target
+    # newPos - posOfBase (measured), through the tip's pulley
+    assert tip == pytest.approx((0.9 - WB * 0.6) / WT)
+    assert finger_closure(0.6, tip) == pytest.approx(0.9)  # the measured base and this tip
     assert f.phase == "close_tip"
     # stays handed over even when the sensor flickers off
     base, tip = f.step(1.2, 0.6, 0.3, False, False)
-    assert base == 0.6 and tip == pytest.approx(0.6)
+    assert base == pytest.approx(0.6 / WB) and tip == pytest.approx((1.2 - WB * 0.6) / WT)
 
 
 def test_tip_sensor_presses_with_both_joints():  # lines 19-24
     f = closing_finger()
     f.step(0.6, 0.6, 0.0, True, False)
     base, tip = f.step(2.0, 0.62, 0.9, True, True)
-    rest = 2.0 - 0.62 - 0.9
+    rest = 2.0 - finger_closure(0.62, 0.9)
     assert base == pytest.approx(0.62 + rest / 2)
     assert tip == pytest.approx(0.9 + rest / 2)
+    assert finger_closure(base, tip) == pytest.approx(2.0)  # half each makes up the rest
     assert f.phase == "press"
 
 
@@ -48,15 +52,16 @@ def test_resisted_base_stops_where_it_is_and_hands_over():  # addition: resistan
     base, tip = f.step(0.9, 0.3, 0.0, False, False)
     assert f.phase == "close_tip"
     assert base == pytest.approx(0.3)
-    assert tip == pytest.approx(0.6)
+    assert tip == pytest.approx((0.9 - WB * 0.3) / WT)
 
 
 def test_base_at_its_limit_hands_over_to_the_tip():
     f = closing_finger()
-    f.step(P.JOINT_UPPER + 0.2, P.JOINT_UPPER, 0.0, False, False)  # target clipped at limit
-    base, tip = f.step(P.JOINT_UPPER + 0.5, P.JOINT_UPPER, 0.0, False, False)
+    full_base = WB * P.JOINT_UPPER  # the closure of a finger whose base is at its limit
+    f.step(full_base + 0.2, P.JOINT_UPPER, 0.0, False, False)  # target clipped at limit
+    base, tip = f.step(full_base + 0.5, P.JOINT_UPPER, 0.0, False, False)
     assert f.phase == "close_tip"
-    assert tip == pytest.approx(0.5)
+    assert tip == pytest.approx(0.5 / WT)
 
 
 def test_opening_opens_the_tip_first():  # lines 14-15
@@ -65,7 +70,7 @@ def test_opening_opens_the_tip_first():  # lines 14-15
     f.step(1.5, 0.5, 1.0, True, False)
     base, tip = f.step(1.2, 0.5, 1.0, False, False)
     assert f.opening
-    assert tip == pytest.approx(1.2 - 0.5)
+    assert tip == pytest.approx((1.2 - WB * 0.5) / WT)
     assert base <= 0.5  # never driven further closed while the tip opens
     assert f.phase == "open_tip"
 
@@ -74,7 +79,7 @@ def test_opening_with_the_tip_open_opens_the_base():  # lines 9-13
     f = closing_finger()
     f.step(0.8, 0.8, 0.0, False, False)
     base, tip = f.step(0.4, 0.8, 0.0, False, False)
-    assert (base, tip) == (0.4, 0.0)
+    assert (base, tip) == (pytest.approx(0.4 / WB), 0.0)
     assert f.phase == "open_base"
 
 

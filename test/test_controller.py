@@ -6,36 +6,62 @@ import pytest
 from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
+from sake_sim.gripper.servo import GearTrain
 from sake_sim.gripper.controller import GripperController, reference_speed
 from sake_sim.gripper.driver import Goal
 from sake_sim.scenes.objects import scene_for
 
 
 def test_reference_speed_follows_what_the_motor_can_do_at_the_effort():
-    assert reference_speed(P.JOINT_TORQUE_AT_FULL_EFFORT) == pytest.approx(P.JOINT_VELOCITY_LIMIT)
-    kappa = C.effort_to_torque(20.0)
-    assert reference_speed(kappa) == pytest.approx(
-        P.REFERENCE_SPEED_SHARE * kappa / P.JOINT_MOTOR_DAMPING)
-    assert reference_speed(kappa) < P.JOINT_VELOCITY_LIMIT
+    """A DC motor's no-load speed scales with its PWM: at 100 % effort (800/1023 of
+    full PWM) the servo turns at 800/1023 of its 63 rpm."""
+    full = reference_speed(P.SERVO_TORQUE_AT_FULL_EFFORT)
+    shaft = full * P.SERVO_TURN_PER_CLOSURE
+    assert shaft == pytest.approx(P.SERVO_NO_LOAD_SPEED * P.DRIVER_TORQUE_LIMIT_FULL
+                                  / P.DRIVER_TORQUE_LIMIT_MAX)
+    assert reference_speed(C.effort_to_torque(20.0)) == pytest.approx(0.2 * full)
+    assert reference_speed(0.0) > 0.0  # a goal at no effort still ends
 
 
 def test_the_holding_torque_keeps_the_grip_it_only_lowers_the_torque():
     """After a close stalls on the can the driver drops to its holding torque; that
-    is not a new move, so the reference runs on and all four joints keep pressing
-    at the holding torque (a restarted reference left them nearly slack)."""
+    is not a new move, so the reference runs on, and the servo's gear train, stalled
+    under the grip's load, keeps holding the tendon with the torque the close
+    reached (the stuck band of servo.GearTrain): all four joints keep pressing at
+    the tendon's full-effort torques."""
     b = backends.create("bullet")
     b.load(scene_for("soup_can"))
     c = GripperController(b)
-    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    c.command(Goal.from_percent(0.0, 100.0))
     while not c.reports and b.time < 4.0:
         c.step()
     assert c.reports and c.reports[-1].stalled
-    hold = P.HOLDING_EFFORT_FRACTION * P.JOINT_TORQUE_AT_FULL_EFFORT
+    hold = P.HOLDING_EFFORT_FRACTION * P.SERVO_TORQUE_AT_FULL_EFFORT
+    full = tendon.joint_torques(P.SERVO_TORQUE_AT_FULL_EFFORT)
     for _ in range(20):  # the first 0.2 s of holding, when a restart would show
         c.step()
         assert c.driver.setpoint.torque == pytest.approx(hold)
-        for tau in c.torques:
-            assert tau == pytest.approx(hold, rel=0.05)
+        assert c.torques == pytest.approx(full, rel=0.01)
+        assert c.servo_torque > 5 * hold
+    b.close()
+
+
+def test_with_no_band_the_holding_torque_is_all_that_holds():
+    """The same close with a gear train that back-drives freely (efficiency 1): after
+    the drop the tendon carries only the driver's 13 %: what a grasp keeps comes from
+    the gear train, not from anything else in the loop."""
+    b = backends.create("bullet")
+    b.load(scene_for("soup_can"))
+    c = GripperController(b)
+    c.gear_train = GearTrain(efficiency=1.0)
+    c.command(Goal.from_percent(0.0, 100.0))
+    while not c.reports and b.time < 4.0:
+        c.step()
+    c.run(0.2)
+    hold = P.HOLDING_EFFORT_FRACTION * P.SERVO_TORQUE_AT_FULL_EFFORT
+    assert c.servo_torque == pytest.approx(hold)
+    assert c.torques == pytest.approx(tendon.joint_torques(hold))
     b.close()
 
 

@@ -7,7 +7,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Driver, Goal, Mode, NoeticRules, Outcome
 
-FULL = P.JOINT_TORQUE_AT_FULL_EFFORT
+FULL = P.SERVO_TORQUE_AT_FULL_EFFORT
 
 
 class FakeServo:

@@ -7,6 +7,7 @@ import pytest
 
 from sake_sim import backends
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
 from sake_sim.model import build_urdf, names
 from sake_sim.scenes.objects import scene_for
 
@@ -97,10 +98,13 @@ def test_motor_model_and_gains_hold_on_the_fingers_smallest_inertia():
         M = np.array(p.calculateMassMatrix(g, [0.0] + [q] * 4))[np.ix_(idx, idx)]
         worst = max(worst, max(np.linalg.eigvals(np.linalg.inv(M)).real))
     assert 1.0 / worst == pytest.approx(P.FINGER_MIN_INERTIA, rel=0.05)
-    b_motor, T = P.JOINT_MOTOR_DAMPING, P.CONTROL_PERIOD
-    assert P.PHYSICS_TIMESTEP * b_motor * worst > 10.0  # motor time constant << one step
-    assert T * P.SERVO_KP / b_motor < 1.0  # discrete position loop, bound 2
-    assert P.SERVO_KD < b_motor
+    T, k = P.CONTROL_PERIOD, P.SERVO_TURN_PER_CLOSURE
+    # The motor's back-EMF seen at a joint moving alone: least at the tip (smaller pulley).
+    b_joint = P.SERVO_MOTOR_DAMPING * (k * tendon.TIP_WEIGHT) ** 2
+    assert P.PHYSICS_TIMESTEP * b_joint * worst > 10.0  # motor time constant << one step
+    b_closure = P.SERVO_MOTOR_DAMPING * k
+    assert T * P.SERVO_KP / b_closure < 1.0  # discrete position loop, bound 2
+    assert P.SERVO_KD < b_closure
     stiffest = max(P.BASE_SPRING_RATE, P.TIP_SPRING_RATE)
     assert math.sqrt(stiffest * worst) * T < 0.5  # spring torque held for a period
     b.close()

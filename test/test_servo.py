@@ -79,12 +79,31 @@ def test_unknown_form_is_rejected():
 def test_motor_command_is_a_velocity_source_with_the_stall_torque_as_limit():
     from sake_sim.gripper import params as P
     from sake_sim.gripper.servo import motor_command
+    b_closure = P.SERVO_MOTOR_DAMPING * P.SERVO_TURN_PER_CLOSURE
     speed, limit = motor_command(1.0)  # 1 N m of stall torque worth of PWM
-    assert speed == pytest.approx(1.0 / P.JOINT_MOTOR_DAMPING)
+    assert speed == pytest.approx(1.0 / b_closure)
     assert limit == pytest.approx(1.0)
     speed, limit = motor_command(-0.5)
     assert speed < 0 and limit == pytest.approx(0.5)
-    # at zero PWM the motor still holds with the gears' back-drive friction
-    assert motor_command(0.0) == (0.0, P.SERVO_BACKDRIVE_FRICTION)
-    # the motor's no-load speed at full PWM is the model's, ~6.7 rad/s at a joint
-    assert motor_command(P.JOINT_STALL_TORQUE)[0] == pytest.approx(P.JOINT_NO_LOAD_SPEED)
+    assert motor_command(0.0) == (0.0, 0.0)
+    # at full PWM the shaft turns at the data sheet's 63 rpm: a full stroke in 0.58 s
+    full = motor_command(P.SERVO_STALL_TORQUE)[0]
+    assert full * P.SERVO_TURN_PER_CLOSURE == pytest.approx(P.SERVO_NO_LOAD_SPEED)
+    assert P.CLOSURE_MAX / full == pytest.approx(0.58, abs=0.01)
+
+
+def test_the_gear_train_keeps_the_tension_a_stalled_close_reached():
+    """Driving, the gear train passes the motor's torque; stalled under load it keeps
+    the largest torque reached, up to the motor's over the back-drive efficiency."""
+    from sake_sim.gripper.servo import GearTrain
+    g = GearTrain(efficiency=0.2)
+    assert g.torque(1.0, load=0.2) == 1.0  # closing freely: the motor's torque
+    assert g.torque(1.0, load=1.0) == 1.0  # stalled on the object at full torque
+    assert g.torque(0.13, load=1.0) == pytest.approx(0.65)  # the drop: band 0.13 / 0.2
+    assert g.torque(0.5, load=0.65) == pytest.approx(0.65)  # still stuck, still held
+    assert g.torque(0.13, load=0.05) == pytest.approx(0.13)  # the object gone: winds on
+    assert g.torque(-0.3, load=1.0) == pytest.approx(0.3)  # paying out (opening)
+    g.torque(1.0, load=1.0)
+    assert GearTrain(efficiency=1.0).torque(0.13, load=1.0) == pytest.approx(0.13)  # no band
+    with pytest.raises(ValueError):
+        GearTrain(efficiency=0.0)

@@ -2,18 +2,25 @@
 
 Bullet knowledge kept here:
 
-* The constraint solver is pybullet's default, sequential impulses (``"si"``).
-  The exact MLCP one (``"dantzig"``, as DART uses) was 20-35 % faster on the
-  grasp trials and let held objects rest, but when the fingertips jam on each
-  other in a close without object it flung them to pybullet's 100 rad/s clamp
-  (sequential impulses: < 25 rad/s), so it is a comparison variant only.
+* The constraint solver is Bullet's exact MLCP one (``"dantzig"``, as DART uses),
+  not pybullet's default, sequential impulses (``"si"``, a comparison variant):
+  with the tendon's torque limits SI did not converge in 50 iterations on a
+  grasp (25 g finger links against a 1 kg object): a pressing joint's motor gave
+  0.57 of its 2.02 N m while the joint was pushed back at 0.3 rad/s, and the
+  grasp slid out; it took 1000 iterations to hold. Dantzig solves the grasp
+  exactly (each finger 39.8 N on the fixed 60 mm box, as DART) and lets held
+  objects rest. (With the earlier per-joint motor model it had flung jammed
+  fingertips in a close without object to pybullet's 100 rad/s clamp; with the
+  tendon's routing they stay below ~20 rad/s.)
 * pybullet has no joint springs: the spring torques go in with TORQUE_CONTROL,
   which acts on top of the joint's velocity motor but lasts one
   ``stepSimulation`` call. ``step(n)`` makes that one call with
   ``numSubSteps = n`` (fixedTimeStep n dt), which holds the torques over the n
   substeps (checked equal to n single calls). Motor forces, though, become
   impulses over the whole call applied at every substep, so they are sent
-  divided by n. pybullet's joint damping is added once per call, so it stays off.
+  divided by n; and the torques and contact forces it reports are the last
+  substep's impulses over the whole call's time, so they are multiplied by n.
+  pybullet's joint damping is added once per call, so it stays off.
 * The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
   per sensor, and see only collision group 1 (objects and floor), never the
   gripper (group 2).
@@ -51,7 +58,7 @@ _DANTZIG_CFM = 1e-5
 class BulletBackend(Backend):
     name = "bullet"
 
-    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="si",
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="dantzig",
                  solver_iterations=None):
         super().__init__(timestep)
         if solver not in SOLVERS:
@@ -129,7 +136,7 @@ class BulletBackend(Backend):
                 vis = p.createVisualShape(p.GEOM_SPHERE, radius=r, rgbaColor=spec.rgba)
             else:
                 raise ValueError("unknown shape %r" % spec.shape)
-            body = p.createMultiBody(spec.mass, col, vis)
+            body = p.createMultiBody(0.0 if spec.fixed else spec.mass, col, vis)  # 0: static
         p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION)
         return body
 
@@ -191,7 +198,10 @@ class BulletBackend(Backend):
                                     physicsClientId=self._p._client)
         self._q = (s[0][0], s[1][0], s[2][0], s[3][0])
         self._qd = (s[0][1], s[1][1], s[2][1], s[3][1])
-        self._efforts = (s[0][3], s[1][3], s[2][3], s[3][3])
+        # pybullet reports a motor's impulse of the last substep divided by the whole
+        # call's time step (n dt): n times too small at n substeps. Same for contacts.
+        n = self._substeps or 1
+        self._efforts = (n * s[0][3], n * s[1][3], n * s[2][3], n * s[3][3])
         self._lift_q = s[4][0]
 
     # --- gripper ------------------------------------------------------------
@@ -238,10 +248,11 @@ class BulletBackend(Backend):
     def contacts(self):
         out = []
         p = self._p
+        n = self._substeps or 1
         for name, body in self._objects.items():
             for c in p.getContactPoints(self._gripper, body):
                 out.append(Contact(self._link_names.get(c[3], str(c[3])), name, c[6], c[7],
-                                   max(-c[8], 0.0), c[9]))
+                                   max(-c[8], 0.0), n * c[9]))  # n: see _read_state
         return out
 
     def lift_position(self):

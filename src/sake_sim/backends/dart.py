@@ -7,7 +7,8 @@ into the rest position: -k (q - r) - p = -k (q - (r - p / k))); the default
 FCL collision detector gives poor contacts and no ray casts, so Bullet's
 collision detector is the default here, and the proximity rays use its
 ``CollisionGroup.raycast`` against a group holding the objects and floor
-only; ``Contact.force`` reads 0, so contacts report no normal force. The
+only; ``Contact.force`` holds the solved contact force (the normal force of a
+contact is its component along the normal). The
 finger joints' velocity motors are DART's SERVO actuator; ``World.step(False)``
 keeps commands and external forces between steps. DART's joint constraint
 skips the servo while a joint sits on (or a hair past) a limit, so a motor
@@ -213,7 +214,10 @@ class DartBackend(Backend):
             self._world.addSkeleton(sk)
             return sk
         sk = dart.dynamics.Skeleton(spec.name)
-        _, bn = sk.createFreeJointAndBodyNodePair()
+        if spec.fixed:  # welded to the world where set_object_pose puts it
+            _, bn = sk.createWeldJointAndBodyNodePair()
+        else:
+            _, bn = sk.createFreeJointAndBodyNodePair()
         m = spec.mass
         if spec.shape == "box":
             x, y, z = spec.size
@@ -368,9 +372,11 @@ class DartBackend(Backend):
                 n1, n2, s1, s2 = n2, n1, s2, s1
                 normal = -normal
             if n1 in gripper_links and s2 in objects:
+                # DART fills Contact.force (N, world) after the solve: its component
+                # along the normal is the normal force, compressive and so >= 0.
                 out.append(Contact(n1, s2, tuple(float(x) for x in c.point),
                                    tuple(float(x) for x in normal),
-                                   float(c.penetrationDepth), None))
+                                   float(c.penetrationDepth), abs(float(c.force @ c.normal))))
         return out
 
     def lift_position(self):

@@ -8,9 +8,9 @@ VARIANTS = {
     "dart-ode": dict(engine="dart", collision_detector="ode"),
     "dart-fcl": dict(engine="dart", collision_detector="fcl"),
     "dart-dart": dict(engine="dart", collision_detector="dart"),
-    # Bullet's exact MLCP solver (Dantzig) instead of sequential impulses; more iterations
-    "bullet-dantzig": dict(engine="bullet", solver="dantzig"),
-    "bullet-iters200": dict(engine="bullet", solver_iterations=200),
+    # pybullet's default solver, sequential impulses, instead of the exact MLCP one (Dantzig)
+    "bullet-si": dict(engine="bullet", solver="si"),
+    "bullet-si-iters1000": dict(engine="bullet", solver="si", solver_iterations=1000),
     "bullet-2ms": dict(engine="bullet", timestep=0.002),
     "dart-2ms": dict(engine="dart", timestep=0.002),
     "bullet-literal": dict(engine="bullet", servo_form="literal"),

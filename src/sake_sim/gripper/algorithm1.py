@@ -24,6 +24,11 @@ Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
    ``posOfTip <= TIP_OPEN_TOLERANCE``.
 5. Where a branch does not assign a joint (the base in lines 17-18), its
    target stays as it was, as a V-REP joint keeps its last target.
+6. The paper counts a finger's closure as base + tip in one unit. Here newPos
+   is the tendon's closure (gripper/tendon.py), ``w_b base + w_t tip`` with the
+   pulleys' weights (w_b + w_t = 2): "newPos - posOfBase" is the closure still
+   missing, turned into the tip's angle through its pulley, and the press
+   remainder is split half and half in angle (which gives exactly the remainder).
 
 One addition (``BASE_RESISTANCE_LAG``): our sensors never fire on the
 gripper's own links, so the bases meeting each other in a close with no
@@ -34,6 +39,9 @@ is pushed off its target (``TIP_PUSHED_TOLERANCE``: the finger's end met somethi
 counts as stopped too (latched until the next opening).
 """
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
+
+_WB, _WT = tendon.BASE_WEIGHT, tendon.TIP_WEIGHT
 
 
 def _clip(x):
@@ -52,7 +60,7 @@ class FingerUnderactuation:
         """Starts from the given joint angles (after a release, or at load)."""
         self.base = _clip(base)
         self.tip = _clip(tip)
-        self.current = self.base + self.tip  # Algorithm 1's currentPos
+        self.current = tendon.finger_closure(self.base, self.tip)  # Algorithm 1's currentPos
         self.opening = False
         self.base_stopped = False  # latched: the base met something while closing
         self.phase = "idle"
@@ -74,11 +82,11 @@ class FingerUnderactuation:
         if self.opening:
             self.base_stopped = False
             if tip_angle <= P.TIP_OPEN_TOLERANCE:  # line 9, PAPER SLIP 4
-                self.base = _clip(new_pos)  # line 11
+                self.base = _clip(new_pos / _WB)  # line 11, PAPER SLIP 6
                 self.tip = P.JOINT_LOWER  # line 13
                 self.phase = "open_base"
             else:
-                self.tip = _clip(new_pos - base_angle)  # line 15
+                self.tip = _clip((new_pos - _WB * base_angle) / _WT)  # line 15, SLIP 6
                 # The base keeps its target (SLIP 5) but an opening never drives it
                 # further closed: a target left ahead of a blocked base would snap
                 # the base shut once the tip lets go of the object.
@@ -94,14 +102,14 @@ class FingerUnderactuation:
                 self.base = _clip(base_angle)  # resisted: stop where it is, do not push on
         if self.base_stopped:  # line 17
             if tip_sensor:  # lines 19-24, PAPER SLIP 0
-                rest = new_pos - base_angle - tip_angle
-                self.base = _clip(0.5 * rest + base_angle)
+                rest = new_pos - _WB * base_angle - _WT * tip_angle  # SLIP 6
+                self.base = _clip(0.5 * rest + base_angle)  # half each: _WB + _WT = 2
                 self.tip = _clip(0.5 * rest + tip_angle)
                 self.phase = "press"
             else:
-                self.tip = _clip(new_pos - base_angle)  # line 18
+                self.tip = _clip((new_pos - _WB * base_angle) / _WT)  # line 18, SLIP 6
                 self.phase = "close_tip"
         else:
-            self.base = _clip(new_pos)  # line 26
+            self.base = _clip(new_pos / _WB)  # line 26, SLIP 6
             self.phase = "close_base"
         return self.base, self.tip

@@ -2,7 +2,7 @@
 
 Inside sake_sim a command is a *closure*: the finger's total rotation
 base + tip in radians, Algorithm 1's ``newPos`` (0 = open, CLOSURE_MAX = closed),
-and a joint torque limit in N m. The ROS boundary speaks either
+and the servo's torque limit in N m at its shaft. The ROS boundary speaks either
 
 * interface A (the original driver, DRV): position percent, **100 = open,
   0 = torque-mode close**, effort percent 0..100, 0 = release; or
@@ -15,6 +15,7 @@ The paper states its internal scale the other way round (0 = open,
 import math
 
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
 
 
 class BadCommand(ValueError):
@@ -51,12 +52,12 @@ def closure_to_percent(closure):
 
 
 def effort_to_torque(effort_percent):
-    """Effort percent -> torque limit per finger joint, N m (driver: 8 e of 1023)."""
-    return clamp(effort_percent, 0.0, 100.0) / 100.0 * P.JOINT_TORQUE_AT_FULL_EFFORT
+    """Effort percent -> the servo's torque limit, N m at its shaft (driver: 8 e of 1023)."""
+    return clamp(effort_percent, 0.0, 100.0) / 100.0 * P.SERVO_TORQUE_AT_FULL_EFFORT
 
 
 def torque_to_effort(torque):
-    return clamp(abs(torque) / P.JOINT_TORQUE_AT_FULL_EFFORT, 0.0, 1.0) * 100.0
+    return clamp(abs(torque) / P.SERVO_TORQUE_AT_FULL_EFFORT, 0.0, 1.0) * 100.0
 
 
 _NOETIC_SPAN = P.NOETIC_CLOSED - P.NOETIC_OPEN
@@ -73,15 +74,19 @@ def closure_to_noetic(closure):
 
 
 def noetic_effort_to_torque(effort):
-    """Interface B effort 0..1 -> torque limit per finger joint, N m."""
-    return clamp(effort, 0.0, 1.0) * P.JOINT_TORQUE_AT_FULL_EFFORT
+    """Interface B effort 0..1 -> the servo's torque limit, N m at its shaft."""
+    return clamp(effort, 0.0, 1.0) * P.SERVO_TORQUE_AT_FULL_EFFORT
+
+
+def noetic_effort(torque):
+    """The servo's torque (N m) as interface B's effort, 0..1."""
+    return torque / P.SERVO_TORQUE_AT_FULL_EFFORT
 
 
 def tendon_closure(positions):
-    """What the servo encoder sees: the mean finger closure (base + tip) in rad.
+    """What the servo encoder sees: the tendon's closure in rad (gripper/tendon.py).
 
     ``positions`` is (base 1, tip 1, base 2, tip 2). The tendon is inextensible,
     so the servo's position is a function of the finger joints.
     """
-    b1, t1, b2, t2 = positions
-    return min(0.5 * (b1 + t1 + b2 + t2), P.CLOSURE_MAX)
+    return tendon.closure(positions)

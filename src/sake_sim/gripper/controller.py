@@ -2,16 +2,25 @@
 
 Once per control period (CONTROL_PERIOD, 10 ms):
 
-    driver setpoint -> min-jerk reference newPos(t) -> Algorithm 1 per finger
-    (base/tip targets) -> servo law per joint (eq. 1-4, saturated at the
-    effort's torque) -> the motor it drives (servo.motor_command) ->
-    Backend.set_joint_motors -> Backend.step(n) for the n physics steps of the period
+    driver setpoint -> the servo's reference newPos(t) (a trapezoid at the motor's
+    speed for the effort) -> the servo law on the tendon's closure (eq. 1-4,
+    saturated at the effort's torque) -> the motor it drives (servo.motor_command)
+    and the torque the gear train holds the tendon with (servo.GearTrain) ->
+    Algorithm 1 per finger (base/tip targets: where the tendon's motion goes) ->
+    per joint a velocity motor: the tendon's speed routed to the joint Algorithm 1
+    moves, the others held at their targets, every joint's torque limit the tendon's
+    tension times its pulley (tendon.joint_torques) -> Backend.set_joint_motors ->
+    Backend.step(n) for the n physics steps of the period
 
 A released servo is a back-driven gearbox: motors at zero speed with the
 gears' friction as their torque limit.
 
-The paper's servo drives one tendon; the simulation has no tendon, so the one
-servo's law is applied at each joint, on the targets Algorithm 1 hands it.
+Neither engine has tendons, so the tendon is the shared torque limit and the
+routing: the mechanism would move whichever joint resists least (with these
+springs' preloads the bases first, until they meet something: PAPER II-C);
+Algorithm 1 decides it from the proximity sensors, as the paper does. Where the
+two disagree (a tip closing while its base is pushed back), the joint Algorithm
+1 holds resists with the tendon's tension at its pulley, as a stopped base would.
 The ``coupled`` actuation is the comparison's baseline: no sensors, both
 joints of a finger follow half the closure through a position servo on the
 same motors (Backend.set_position_targets).
@@ -20,10 +29,11 @@ import math
 
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
 from sake_sim.gripper.algorithm1 import FingerUnderactuation
 from sake_sim.gripper.driver import Driver, Mode
-from sake_sim.gripper.servo import ServoLaw, motor_command
-from sake_sim.gripper.trajectory import MinimumJerk
+from sake_sim.gripper.servo import GearTrain, ServoLaw, motor_command
+from sake_sim.gripper.trajectory import MinimumJerk, ServoProfile
 from sake_sim.model.names import ALL_SENSORS
 
 ACTUATIONS = ("algorithm1", "coupled")
@@ -37,10 +47,16 @@ def ticks(seconds, period):
 #: Every sensor's reading when none is sampled (Backend.proximity_distances' NaN).
 _NOT_SAMPLED = (math.nan,) * len(ALL_SENSORS)
 
-#: Which joint of a finger follows the reference in each Algorithm 1 phase, and
-#: with what share of its derivatives (for the feed-forward of eq. 2).
-_FOLLOWS = {"close_base": (1.0, 0.0), "open_base": (1.0, 0.0), "close_tip": (0.0, 1.0),
-            "open_tip": (0.0, 1.0), "press": (0.5, 0.5), "idle": (0.0, 0.0)}
+#: Which joint of a finger the tendon's motion goes to in each Algorithm 1 phase:
+#: joint speed per unit of closure speed (base, tip). A joint alone turns at the
+#: closure's rate over its pulley's weight; pressing, both take half (w_b + w_t = 2).
+_ROUTE = {"close_base": (1.0 / tendon.BASE_WEIGHT, 0.0),
+          "open_base": (1.0 / tendon.BASE_WEIGHT, 0.0),
+          "close_tip": (0.0, 1.0 / tendon.TIP_WEIGHT), "open_tip": (0.0, 1.0 / tendon.TIP_WEIGHT),
+          "press": (0.5, 0.5), "idle": (0.0, 0.0)}
+#: A joint the tendon does not move is held at its Algorithm 1 target at the servo
+#: loop's own rate, 1/s (KP over the motor's damping, ~45 /s; T times it is 0.45).
+_HOLD_RATE = P.SERVO_KP / (P.SERVO_MOTOR_DAMPING * P.SERVO_TURN_PER_CLOSURE)
 
 
 class GripperController:
@@ -58,15 +74,17 @@ class GripperController:
         self.period = self.substeps * backend.timestep
         self.driver = driver or Driver()
         self.actuation = actuation
-        self.servo = ServoLaw(4, servo_form)
+        self.servo = ServoLaw(1, servo_form)
+        self.gear_train = GearTrain()
         self.fingers = (FingerUnderactuation(), FingerUnderactuation())
-        self.reference = MinimumJerk()
+        self.reference = ServoProfile()
         # The mount moves on a minimum-jerk path too: an arm does not jump to full
         # speed, and a step change of the lift's speed shook the object loose.
         self.lift_reference = MinimumJerk()
         self._lifting = False
         self.targets = (0.0,) * 4
-        self.torques = (0.0,) * 4
+        self.torques = (0.0,) * 4  # the tendon's torque at each joint, N m
+        self.servo_torque = 0.0  # what the gear train holds the tendon with, N m at the shaft
         self.sensor_distances = _NOT_SAMPLED  # m; NaN: not sampled (see sensors_read)
         #: Sample all four sensors, not only those Algorithm 1 reads (the ROS node sets it
         #: while its Range topics have subscribers; a recorded trial sets it).
@@ -78,6 +96,15 @@ class GripperController:
         self._version = self.driver.setpoint.version
         self._active = False
         self._move = None  # (mode, closure) of the move the reference is running
+
+    def command(self, goal):
+        """Starts a driver goal now, from where the servo is; returns the report of a
+        goal it preempts, or None."""
+        return self.driver.start(goal, self.backend.time, self.tendon)
+
+    def closure_fraction(self):
+        """The tendon closure over its range, 0 (open) .. 1 (closed)."""
+        return self.tendon / P.CLOSURE_MAX
 
     @property
     def tendon(self):
@@ -133,11 +160,13 @@ class GripperController:
             self._lifting = not lift.finished(t)
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
+            self.servo_torque = 0.0
             b.set_joint_motors((0.0,) * 4, (P.SERVO_BACKDRIVE_FRICTION,) * 4)
         elif self.actuation == "coupled":
             half = 0.5 * new_pos
             self.targets = (half,) * 4
-            self.torques = (sp.torque,) * 4
+            self.servo_torque = sp.torque
+            self.torques = tendon.joint_torques(sp.torque)
             b.set_position_targets(self.targets, self.torques)
         else:
             self._algorithm1(sp, new_pos, vel, acc, q, qd)
@@ -146,37 +175,45 @@ class GripperController:
     def _algorithm1(self, sp, new_pos, vel, acc, q, qd):
         r = P.PROXIMITY_RANGE
         d = self.sensor_distances
+        T = self.period
+        # The one servo: its law on the tendon's closure, its motor, its gear train.
+        closure = tendon.closure(q)
+        tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,),
+                                 (tendon.closure_rate(qd),),
+                                 sp.torque, T)[0]
+        speed, _ = motor_command(tau)
+        held = self.gear_train.torque(tau, tendon.load(self.backend.joint_efforts()))
+        self.servo_torque = held
+        self.torques = torques = tendon.joint_torques(held)
         f1, f2 = self.fingers
         b1, t1 = f1.step(new_pos, q[0], q[1], d[0] <= r, d[1] <= r)
         b2, t2 = f2.step(new_pos, q[2], q[3], d[2] <= r, d[3] <= r)
-        w1b, w1t = _FOLLOWS[f1.phase]
-        w2b, w2t = _FOLLOWS[f2.phase]
-        self.targets = (b1, t1, b2, t2)
-        self.torques = torques = tuple(self.servo.torques(
-            self.targets, (w1b * vel, w1t * vel, w2b * vel, w2t * vel),
-            (w1b * acc, w1t * acc, w2b * acc, w2t * acc), q, qd, sp.torque, self.period))
-        # Each PWM command drives its motor (servo.motor_command). A servo's goal lies
-        # inside its range, so its motor never drives a joint into a stop: within the
-        # period it at most reaches it.
-        T, lo, hi = self.period, P.JOINT_LOWER, P.JOINT_UPPER
+        self.targets = targets = (b1, t1, b2, t2)
+        routes = _ROUTE[f1.phase] + _ROUTE[f2.phase]
+        # Each joint's motor: the tendon's speed where Algorithm 1 sends it, else held
+        # at its target; the tension at its pulley as its limit. A motor never drives a
+        # joint into a stop: within the period it at most reaches it.
+        lo, hi, friction = P.JOINT_LOWER, P.JOINT_UPPER, P.SERVO_BACKDRIVE_FRICTION
         speeds, limits = [], []
-        for tau, qj in zip(torques, q):
-            v, f = motor_command(tau)
+        for route, target, qj, tj in zip(routes, targets, q, torques):
+            v = route * speed if route else _HOLD_RATE * (target - qj)
             v_lo, v_hi = (lo - qj) / T, (hi - qj) / T
             speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
-            limits.append(f)
+            limits.append(tj if tj > friction else friction)
         self.backend.set_joint_motors(speeds, limits)
 
     def _on_new_setpoint(self, sp, t, q, tendon):
         if sp.mode == Mode.RELEASED:
             self._active = False
             self._move = None
+            self.gear_train.reset()
             return
         if not self._active:  # leaving release: start from where the springs left the fingers
             self._active = True
             for k, finger in enumerate(self.fingers):
                 finger.reset(q[2 * k], q[2 * k + 1])
             self.servo.reset()
+            self.gear_train.reset()
         move = (sp.mode, sp.closure)
         if move == self._move:  # only the torque changed (the driver's holding torque)
             return
@@ -196,8 +233,9 @@ class GripperController:
         self._lifting = True
 
     def mean_torque(self):
-        a, b, c, d = self.torques
-        return 0.25 * (abs(a) + abs(b) + abs(c) + abs(d))
+        """The torque the servo puts on the tendon now, N m at its shaft (the driver's
+        report; the name is kept from when each joint had its own)."""
+        return self.servo_torque
 
     def run(self, seconds):
         """Steps for ``seconds`` of simulated time (whole control periods)."""
@@ -206,9 +244,12 @@ class GripperController:
 
 
 def reference_speed(torque):
-    """Top speed of the reference for a move at ``torque`` (N m), rad/s: what the
-    motor reaches at that PWM against the springs (REFERENCE_SPEED_SHARE of its
-    no-load speed), at most the joint velocity limit. A faster reference would
-    run ahead of the fingers (and look like an obstacle to Algorithm 1)."""
-    return min(P.JOINT_VELOCITY_LIMIT,
-               max(P.REFERENCE_SPEED_SHARE * torque / P.JOINT_MOTOR_DAMPING, 0.05))
+    """Top speed of the servo's reference for a move at ``torque`` (N m), rad/s of
+    closure: the motor's no-load speed at that PWM (a DC motor's no-load speed scales
+    with its voltage, HW's 63 rpm at full PWM), carried to the closure. The springs'
+    load is small against it (the velocity-source motor model neglects it)."""
+    return max(motor_command(abs(torque))[0], MIN_REFERENCE_SPEED)
+
+
+#: Slowest reference, rad/s of closure. CHOSEN: a goal at ~0 % effort still ends.
+MIN_REFERENCE_SPEED = 0.05

@@ -33,7 +33,7 @@ class Outcome(enum.Enum):
 
 
 class Setpoint:
-    """What the servo is told: mode, target closure (rad), torque limit (N m)."""
+    """What the servo is told: mode, target closure (rad), torque limit (N m at its shaft)."""
 
     __slots__ = ("mode", "closure", "torque", "version")
 
@@ -42,7 +42,7 @@ class Setpoint:
 
 
 class Goal:
-    """A driver command in SI: mode, target closure (rad), torque limit (N m)."""
+    """A driver command in SI: mode, target closure (rad), the servo's torque limit (N m)."""
 
     __slots__ = ("mode", "closure", "torque")
 
@@ -178,7 +178,7 @@ class Driver:
         find, so "recording zero" changes nothing; the motion is the real one.
         """
         preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
-        self._set(Mode.TORQUE, P.CLOSURE_MAX, P.JOINT_TORQUE_AT_FULL_EFFORT)
+        self._set(Mode.TORQUE, P.CLOSURE_MAX, P.SERVO_TORQUE_AT_FULL_EFFORT)
         self._calibration_until = now + self.calibration_duration
         self._calibration_open = False
         return preempted
@@ -194,7 +194,7 @@ class Driver:
         Args:
           now: time, s.
           closure: the tendon closure the servo reads, rad.
-          torque: the torque the servo applies now (mean |joint torque|), N m.
+          torque: the torque the servo applies now, N m at its shaft.
           reference: where the servo's reference is now, rad (default: the goal).
           arrived: the reference has reached the goal.
         """
@@ -233,7 +233,7 @@ class Driver:
         self._calibration_open = False
         if self.rules.holding and goal.mode != Mode.RELEASED and outcome != Outcome.PREEMPTED:
             # DRV: after every move the servo drops to min(13 %, effort).
-            hold = min(goal.torque, P.HOLDING_EFFORT_FRACTION * P.JOINT_TORQUE_AT_FULL_EFFORT)
+            hold = min(goal.torque, P.HOLDING_EFFORT_FRACTION * P.SERVO_TORQUE_AT_FULL_EFFORT)
             self._set(self.setpoint.mode, self.setpoint.closure, hold)
         shortfall = goal.closure - closure
         if goal.mode == Mode.TORQUE:

@@ -21,8 +21,8 @@ PREFIX = "left"  # HW: SAKE's standalone model uses the prefix "left".
 #: Joint travel of every finger joint, radians; 0 = open (flat, 180 deg), + closes. HW.
 JOINT_LOWER = 0.0
 JOINT_UPPER = 1.94
-#: Joint velocity limit, rad/s. HW (SAKE URDF).
-JOINT_VELOCITY_LIMIT = 3.67
+#: SAKE's URDF's joint velocity limit, rad/s (HW); the model's own is JOINT_VELOCITY_LIMIT.
+SAKE_URDF_VELOCITY_LIMIT = 3.67
 
 #: Knuckle (palm -> L1) origins in the palm frame, m, and rpy, rad. HW.
 KNUCKLE_XYZ = ((0.072569, 0.03, 0.0), (0.072569, -0.03, 0.0))
@@ -111,62 +111,90 @@ HOLDING_EFFORT_FRACTION = 0.13
 #: their limit with nothing left for the tips, and the tips could never meet.)
 CLOSURE_MAX = 2.0 * JOINT_UPPER
 
-SERVO_NO_LOAD_SPEED = 2.0 * math.pi * 63.0 / 60.0  # rad/s, 63 rpm at 12 V. HW.
+SERVO_NO_LOAD_SPEED = 2.0 * math.pi * 63.0 / 60.0  # rad/s of the servo's output shaft, 63 rpm at 12 V. HW.
+#: The servo's stroke: the driver's 2500 ticks from closed (zero) to open, rad of the shaft. HW/DRV.
+SERVO_STROKE = 2.0 * math.pi * DRIVER_FULL_TRAVEL_TICKS / SERVO_TICKS_PER_TURN
+#: The servo's torque limit at 100 % effort, N m at the shaft: the stall torque at the
+#: driver's torque-limit register 800 of 1023 (DRV; the register caps the PWM).
+SERVO_TORQUE_AT_FULL_EFFORT = SERVO_STALL_TORQUE * DRIVER_TORQUE_LIMIT_FULL / DRIVER_TORQUE_LIMIT_MAX
+#: A DC motor's torque falls linearly from stall to zero at no-load speed: at a PWM
+#: command worth tau of stall torque it gives tau - b * speed (back-EMF), with
+#: b = stall torque / no-load speed, N m s/rad at the shaft (~0.91).
+SERVO_MOTOR_DAMPING = SERVO_STALL_TORQUE / SERVO_NO_LOAD_SPEED
 
-_SERVO_TRAVEL_RAD = 2.0 * math.pi * DRIVER_FULL_TRAVEL_TICKS / SERVO_TICKS_PER_TURN
-#: The motor as seen at one finger joint at full PWM. Algorithm 1 moves one
-#: joint per finger at a time (base, then tip), so a moving joint turns at the
-#: rate of the closure, which follows the servo over the stroke: no-load speed
-#: SERVO_NO_LOAD_SPEED * CLOSURE_MAX / stroke (~6.7 rad/s; a full stroke in
-#: ~0.58 s, as HW derives), and by virtual work (the servo's power shared by the
-#: two fingers) a stall torque of SERVO_STALL_TORQUE * stroke / (2 CLOSURE_MAX)
-#: (~3.0 N m).
-JOINT_NO_LOAD_SPEED = SERVO_NO_LOAD_SPEED * CLOSURE_MAX / _SERVO_TRAVEL_RAD
-JOINT_STALL_TORQUE = SERVO_STALL_TORQUE * _SERVO_TRAVEL_RAD / (2.0 * CLOSURE_MAX)
-#: A DC motor's torque falls linearly from stall to zero at no-load speed: at a
-#: PWM command worth tau of stall torque it gives tau - b * qd (back-EMF), with
-#: b = stall torque / no-load speed, N m s/rad (~0.44).
-JOINT_MOTOR_DAMPING = JOINT_STALL_TORQUE / JOINT_NO_LOAD_SPEED
-#: Torque available at each finger joint at 100 % effort, N m: the stall torque
-#: at the driver's 100 % torque limit (800/1023 of full PWM). ~2.3 N m; gives
-#: ~45 N at a fingertip, consistent with PAPER's 5 kg hold.
-JOINT_TORQUE_AT_FULL_EFFORT = JOINT_STALL_TORQUE * DRIVER_TORQUE_LIMIT_FULL / DRIVER_TORQUE_LIMIT_MAX
+# --------------------------------------------------------------------------
+# The tendon (HW: SAKE's MuJoCo model, SAKErobotics/MuJoCo_ezgripper_sim 9163531)
+# --------------------------------------------------------------------------
+#: Moment arm of the tendon at the palm-L1 (base) joint, m: the palm pulley's
+#: radius, 6 mm, at the knuckle. HW (their model, provisional).
+BASE_PULLEY_RADIUS = 0.006
+#: Moment arm at the L1-L2 (tip) joint, m: the L2 pulley, radius 4.63 mm, at that joint. HW.
+TIP_PULLEY_RADIUS = 0.00463
+#: The servo's shaft turns this many radians per radian of finger closure (the
+#: tendon.py coordinate, 0..CLOSURE_MAX): its whole stroke covers the whole closure.
+#: So the spool's radius is r_mean / SERVO_TURN_PER_CLOSURE (~5.4 mm) and a full
+#: no-load stroke takes SERVO_STROKE / SERVO_NO_LOAD_SPEED = 0.58 s, as HW derives.
+SERVO_TURN_PER_CLOSURE = SERVO_STROKE / CLOSURE_MAX
+#: Efficiency of the servo's gear train driven backwards (the tendon back-driving the
+#: motor), a fraction. The transmission passes the motor's torque to the tendon when
+#: the motor drives; back-driven, a lossy gear train holds up to motor torque /
+#: efficiency before it slips (the stuck band of a gear with friction). FITTED to
+#: one fact: SAKE rates its payloads (HW: 5 kg wrapped, 2.5 kg pinched) under its own
+#: driver, which drops to a holding torque of 13 % after every move (DRV); for the
+#: grip a full-torque close made to survive that drop, the band must reach
+#: 1 / 0.13 of the holding torque: an efficiency of at most 0.13. The largest value
+#: that does so is taken. Every payload and force figure of bench/fidelity.py is then
+#: a prediction of the model (servo data sheet, pulley radii, this one number).
+#: (A self-locking worm drive has <= 0.5; a 200:1 spur train with the motor's own
+#: friction reflected through it is in this range only together with the tendon's
+#: friction over its pulleys: the number stands for the whole transmission.)
+SERVO_BACKDRIVE_EFFICIENCY = HOLDING_EFFORT_FRACTION
 #: Friction of the servo back-driven through its 200:1 gears, per joint, N m: all a
 #: released servo resists with, and the least a powered one does. HW gives no
 #: figure. CHOSEN: half the spring preload, so the springs still open a released
 #: gripper fully, in a few tenths of a second.
 SERVO_BACKDRIVE_FRICTION = 0.02
+#: Fastest a finger joint can turn, rad/s: the tip (the smaller pulley) alone at the
+#: servo's no-load speed (~7.7). SAKE's URDF gives 3.67 (HW), which its 63 rpm servo
+#: exceeds on every joint through this tendon; the URDF carries this value instead.
+JOINT_VELOCITY_LIMIT = SERVO_NO_LOAD_SPEED / SERVO_TURN_PER_CLOSURE * (
+    0.5 * (BASE_PULLEY_RADIUS + TIP_PULLEY_RADIUS) / TIP_PULLEY_RADIUS)
 
 # --------------------------------------------------------------------------
-# Servo law gains, per joint (PAPER eq. 1-4). tau, the law's output, is the
-# motor command (PWM) expressed as the stall torque it gives at the joint, N m.
+# Servo law gains (PAPER eq. 1-4), on the tendon closure. tau, the law's output,
+# is the motor command (PWM) expressed as the stall torque it gives at the servo's
+# shaft, N m; its unit of error is a radian of finger closure.
 # --------------------------------------------------------------------------
 #: Smallest effective inertia of one finger (base + tip), kg m^2: the smallest
 #: eigenvalue of its 2x2 joint-space mass matrix at q = 0 (pybullet
 #: calculateMassMatrix on the URDF; base and tip counter-rotating about the
-#: tip's centre of mass). dt * JOINT_MOTOR_DAMPING / I = ~60: the motor reaches
-#: its speed within one 1 ms step, which is why it is modelled as a velocity
+#: tip's centre of mass). Against it the motor's back-EMF, reflected to a joint,
+#: reaches its speed within one 1 ms step, which is why it is modelled as a velocity
 #: source with a torque limit, solved implicitly by the engine (servo.py).
 FINGER_MIN_INERTIA = 7.3e-6
-#: Gains, CHOSEN. The motor turns the law's tau into speed tau / b, so the
-#: position loop's rate is KP / b (~45 /s) and a control period T is stable
-#: while T KP / b < 2 (0.45 at 10 ms). KP gives the full-effort torque at
-#: ~0.12 rad of error; the spring's closed-hand load (~0.055 N m) leaves 3 mrad.
-SERVO_KP = 20.0  # N m/rad
-SERVO_KD = 0.05  # N m s/rad: a light damping of the loop, well below b (< b for stability)
-SERVO_KI = 10.0  # N m/(rad s): removes the spring's steady offset. CHOSEN.
-#: The integral term never supplies more than this, N m. CHOSEN: about twice the
-#: steady load it is there for (spring preload + rate + the finger's weight,
-#: ~0.05 N m); a looser clamp (kappa) let it keep closing fingers after a cancel.
-SERVO_INTEGRAL_LIMIT = 0.1
-#: Feed-forward of eq. 2. K_FF1 = b, so the reference speed costs exactly the
+#: The motor's back-EMF damping on the closure coordinate, N m s/rad of closure
+#: (shaft damping carried through the transmission: ~0.89).
+CLOSURE_MOTOR_DAMPING = SERVO_MOTOR_DAMPING * SERVO_TURN_PER_CLOSURE ** 2
+#: Gains, CHOSEN. The motor turns the law's tau into closure speed tau / (b k) (k =
+#: SERVO_TURN_PER_CLOSURE), so the loop's rate is KP / (b k) (~45 /s, as the
+#: Dynamixel-class loop of the previous model) and a control period T is stable
+#: while T KP / (b k) < 2 (0.45 at 10 ms).
+SERVO_KP = 40.0  # N m/rad
+SERVO_KD = 0.1  # N m s/rad: a light damping of the loop, well below b k (< b k for stability)
+SERVO_KI = 20.0  # N m/(rad s): removes the springs' steady offset. CHOSEN.
+#: The integral term never supplies more than this, N m at the shaft. CHOSEN: about
+#: twice the steady load it is there for (the four springs' preload and rate through
+#: the tendon, ~0.1 N m at the shaft).
+SERVO_INTEGRAL_LIMIT = 0.2
+#: Feed-forward of eq. 2. K_FF1 = b k, so the reference speed costs exactly the
 #: back-EMF it meets; K_FF2 = 0, since the motor model has no inertia of its
 #: own (neither engine models rotor inertia) and needs no torque to accelerate.
-SERVO_KFF1 = JOINT_MOTOR_DAMPING
+SERVO_KFF1 = SERVO_MOTOR_DAMPING * SERVO_TURN_PER_CLOSURE
 SERVO_KFF2 = 0.0
-#: Share of the motor's no-load speed at the effort's PWM that a move's reference
-#: asks for. CHOSEN: leaves ~20 % of the torque to the springs and the loop.
-REFERENCE_SPEED_SHARE = 0.8
+#: Time the servo's reference takes to reach its top speed, s. CHOSEN: a DC motor
+#: of this size spins up in tens of milliseconds; the real servo's goal jumps and its
+#: loop saturates, so the reference is a trapezoid at the motor's top speed.
+SERVO_SPIN_UP = 0.03
 #: Guard for the literal eq. 3 (divides by q_dot): |q_dot| is floored here. rad/s.
 LITERAL_VELOCITY_GUARD = 0.05
 

@@ -1,4 +1,4 @@
-"""The servo law of the paper, equations 1-4, per joint in SI units.
+"""The servo law of the paper, equations 1-4, on the servo's one coordinate in SI units.
 
     tau = sat_kappa( u_FF + u_FB )                                   (1)
     u_FF = K_FF1 qd + K_FF2 qdd                                      (2)
@@ -16,37 +16,77 @@ divides the derivative term by it, which is singular at rest. Two forms:
   acceleration; ``qd`` in the denominator is floored in magnitude at
   ``LITERAL_VELOCITY_GUARD`` (sign kept, 0 taken as +) so the law stays finite.
 
-kappa, the PWM limit of eq. 1, is the joint torque limit set by the effort.
-tau, the paper's PWM command, is expressed as the stall torque it gives at the
-joint (N m), so the gains are in SI units.
+The law runs once, on the one servo: its coordinate is the tendon's closure
+(the encoder, gripper/tendon.py), kappa, the PWM limit of eq. 1, is the servo's
+torque limit set by the effort, and tau, the paper's PWM command, is expressed
+as the stall torque it gives at the servo's shaft (N m), so the gains are in SI.
 
 The motor (:func:`motor_command`): the PWM drives a DC motor whose torque is
-tau - b qd (back-EMF, b = ``JOINT_MOTOR_DAMPING``). Against a finger link's
-inertia b is enormous (dt b / I ~ 60 at 1 ms), so within a step the motor is at
-its speed tau / b unless the load stalls it, where it gives its stall torque
-tau: a velocity source with torque limit |tau|, which both engines solve
-implicitly in their constraint solvers. The limit never falls below the gears'
-back-drive friction (a servo's finger does not swing free at zero PWM).
-Because |tau| grows with the position error, a finger pushed back pushes harder
-(the law's stiffness), up to kappa. The implicit motor is what lets the law run
+tau - b w (back-EMF, b = ``SERVO_MOTOR_DAMPING``, w the shaft's speed). Carried
+through the tendon to a finger link's inertia, b is enormous (dt b / I ~ 90 at
+1 ms), so within a step the motor runs at its speed tau / b unless the load
+stalls it, where it gives its stall torque tau: a velocity source with a torque
+limit |tau|, which both engines solve implicitly in their constraint solvers
+(one per joint; the controller routes the tendon's speed to the joints as
+Algorithm 1 says and gives each joint the tendon's tension times its pulley).
+The limit never falls below the gears' back-drive friction (a servo's finger
+does not swing free at zero PWM). The implicit motor is what lets the law run
 at the control period (``CONTROL_PERIOD``) rather than every physics step.
-What it leaves out: a real motor at its torque limit still loses b qd of torque
-while it creeps, which damps slow motion; here the limit is flat, so an object
-held between two saturated fingers can rock (the comparison's jitter figure).
+
+The gear train (:class:`GearTrain`): what reaches the tendon. Driving, the
+motor's torque; back-driven, a lossy gear train holds up to the motor's torque
+over its backward efficiency before it slips. So a grip closed at full torque
+survives the driver's drop to its holding torque, until the fingers move on
+(the tendon takes up slack and the motor's own torque is all it gets again) or
+the load exceeds the band.
 """
 from sake_sim.gripper import params as P
 
 FORMS = ("standard", "literal")
 
 
-def motor_command(tau, damping=P.JOINT_MOTOR_DAMPING, friction=P.SERVO_BACKDRIVE_FRICTION):
-    """The motor a PWM command ``tau`` (N m of stall torque) makes: (speed rad/s, torque limit N m)."""
-    limit = tau if tau >= 0.0 else -tau
-    return tau / damping, limit if limit > friction else friction
+def motor_command(tau, damping=P.SERVO_MOTOR_DAMPING, turn=P.SERVO_TURN_PER_CLOSURE):
+    """The motor a PWM command ``tau`` (N m of stall torque at the shaft) makes:
+    (closure speed rad/s, torque limit N m at the shaft)."""
+    return tau / (damping * turn), tau if tau >= 0.0 else -tau
+
+
+class GearTrain:
+    """The torque the servo's gear train holds the tendon with, N m at the shaft.
+
+    A lossy gear either drives or is stuck. It drives while the motor's torque ``tau``
+    exceeds the load the tendon puts on it (the fingers move on with the motor's own
+    torque), or while the motor pays the tendon out (``tau <= 0``). Stalled or
+    back-driven, it holds the largest torque the motor reached, up to
+    |tau| / SERVO_BACKDRIVE_EFFICIENCY (the stuck band), whatever the motor gives now.
+    """
+
+    __slots__ = ("efficiency", "held")
+
+    def __init__(self, efficiency=P.SERVO_BACKDRIVE_EFFICIENCY):
+        if not 0.0 < efficiency <= 1.0:
+            raise ValueError("back-drive efficiency must be in (0, 1], got %r" % (efficiency,))
+        self.efficiency = efficiency
+        self.reset()
+
+    def reset(self):
+        self.held = 0.0
+
+    def torque(self, tau, load):
+        """The torque on the tendon this period for a motor command ``tau`` (N m) and the
+        ``load`` (N m at the shaft) the tendon carried last period."""
+        if tau <= 0.0 or load < tau:
+            self.held = -tau if tau < 0.0 else tau
+            return self.held
+        band = tau / self.efficiency
+        held = self.held if self.held > tau else tau
+        self.held = held if held < band else band
+        return self.held
 
 
 class ServoLaw:
-    """Equations 1-4 for a set of joints (plain floats: 4 joints are faster than numpy)."""
+    """Equations 1-4 for a set of servo coordinates (plain floats, faster than numpy
+    for the one servo the gripper has)."""
 
     def __init__(self, n_joints, form="standard", kp=P.SERVO_KP, ki=P.SERVO_KI,
                  kd=P.SERVO_KD, kff1=P.SERVO_KFF1, kff2=P.SERVO_KFF2,
@@ -68,8 +108,8 @@ class ServoLaw:
         """The PWM commands (N m of stall torque) for one control period.
 
         Args:
-          q_ref, qd_ref, qdd_ref: reference position, velocity, acceleration per joint.
-          q, qd: measured position and velocity per joint.
+          q_ref, qd_ref, qdd_ref: reference position, velocity, acceleration per coordinate.
+          q, qd: measured position and velocity per coordinate.
           kappa: torque limit (N m, >= 0), the saturation of eq. 1.
           dt: control period, s.
         """

@@ -10,6 +10,7 @@ import os
 from xml.sax.saxutils import quoteattr
 
 from sake_sim.gripper import params as P
+from sake_sim.gripper import tendon
 from sake_sim.model import names
 
 URDF_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", "urdf"))
@@ -90,8 +91,11 @@ def gripper_body():
             parent = names.PALM_LINK if segment == "base" else names.link_of(finger, "base")
             xyz = P.KNUCKLE_XYZ[i] if segment == "base" else P.TIP_JOINT_XYZ
             rpy = P.KNUCKLE_RPY[i] if segment == "base" else (0, 0, 0)
+            # The effort limit: what the tendon gives this joint at 100 % effort.
+            effort = tendon.joint_torques(P.SERVO_TORQUE_AT_FULL_EFFORT)[
+                0 if segment == "base" else 1]
             parts.append(_joint(joint, "revolute", parent, link, xyz, rpy, (0, 1, 0),
-                                P.JOINT_LOWER, P.JOINT_UPPER, P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                P.JOINT_LOWER, P.JOINT_UPPER, effort,
                                 P.JOINT_VELOCITY_LIMIT, P.JOINT_DAMPING))
             # The proximity sensor frame: centre of the inner (-z) face, x along the ray.
             sensor = names.sensor_of(finger, segment)

@@ -39,14 +39,14 @@ def noetic_goal_from_msg(cmd):
 
 def noetic_result_from_report(report):
     return GripperCommandResult(position=C.closure_to_noetic(report.closure),
-                                effort=report.torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                effort=C.noetic_effort(report.torque),
                                 stalled=report.stalled, reached_goal=report.reached_goal)
 
 
 def noetic_feedback(closure, torque):
     """Interface B feedback: knuckle angle (its radians) and effort 0..1 while moving."""
     return GripperCommandFeedback(position=C.closure_to_noetic(closure),
-                                  effort=torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                  effort=C.noetic_effort(torque),
                                   stalled=False, reached_goal=False)
 
 

@@ -20,11 +20,13 @@ class ObjectSpec:
     The gripper's fingers close along world y.
     """
 
-    __slots__ = ("name", "shape", "size", "mass", "urdf", "rgba")
+    __slots__ = ("name", "shape", "size", "mass", "urdf", "rgba", "fixed")
 
-    def __init__(self, name, shape, size=(), mass=0.1, urdf=None, rgba=(0.8, 0.3, 0.2, 1.0)):
+    def __init__(self, name, shape, size=(), mass=0.1, urdf=None, rgba=(0.8, 0.3, 0.2, 1.0),
+                 fixed=False):
         self.name, self.shape, self.size, self.mass = name, shape, tuple(size), mass
         self.urdf, self.rgba = urdf, rgba
+        self.fixed = fixed  # welded where it is placed (a test fixture: it cannot be pushed)
 
     @property
     def height(self):

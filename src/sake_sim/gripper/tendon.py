@@ -1,0 +1,66 @@
+"""The tendon: one wire from the servo's spool through both fingers (HW: SAKE's MuJoCo routing).
+
+A finger's tendon shortens by ``r_b q_b + r_t q_t`` as its base (the palm
+pulley, r_b = 6 mm) and its tip (the L2 pulley, r_t = 4.63 mm) close. The
+servo's spool takes in both fingers' tendons and one tension acts in both
+(the tension is shared), so the servo's encoder reads their mean. By virtual
+work a servo torque ``tau`` (N m at the shaft) is a tension ``tau / (2 r_s)``
+(r_s the spool's radius) and a joint torque ``tension * r`` at each joint.
+
+The pull is counted in radians of *closure*: a finger's closure is
+``w_b q_b + w_t q_t`` with ``w = r / r_mean`` (``w_b + w_t = 2``), so that it spans
+0..CLOSURE_MAX like "base + tip", the paper's "all possible radians of the
+finger" (PAPER II-D), and Algorithm 1's newPos is this closure. The servo's
+shaft turns SERVO_TURN_PER_CLOSURE radians per radian of closure.
+"""
+from sake_sim.gripper import params as P
+
+MEAN_PULLEY_RADIUS = 0.5 * (P.BASE_PULLEY_RADIUS + P.TIP_PULLEY_RADIUS)
+#: A finger's closure per radian of its base (tip) joint: the pulley over the mean (~1.13, ~0.87).
+BASE_WEIGHT = P.BASE_PULLEY_RADIUS / MEAN_PULLEY_RADIUS
+TIP_WEIGHT = P.TIP_PULLEY_RADIUS / MEAN_PULLEY_RADIUS
+#: Per joint in names.FINGER_JOINTS order (base 1, tip 1, base 2, tip 2).
+WEIGHTS = (BASE_WEIGHT, TIP_WEIGHT, BASE_WEIGHT, TIP_WEIGHT)
+#: Joint torque per N m of servo torque: tension per servo torque (1 / 2 r_s) times the
+#: pulley radius, = w k / 2 with k = SERVO_TURN_PER_CLOSURE (virtual work).
+_TORQUE_SHARE = tuple(0.5 * w * P.SERVO_TURN_PER_CLOSURE for w in WEIGHTS)
+SPOOL_RADIUS = MEAN_PULLEY_RADIUS / P.SERVO_TURN_PER_CLOSURE  # m (~5.4 mm)
+
+
+def finger_closure(base, tip):
+    """One finger's closure, rad."""
+    return BASE_WEIGHT * base + TIP_WEIGHT * tip
+
+
+def closure(positions):
+    """What the servo's encoder reads: the mean closure of the two fingers, rad, at most
+    CLOSURE_MAX. ``positions`` is (base 1, tip 1, base 2, tip 2)."""
+    b1, t1, b2, t2 = positions
+    c = 0.5 * (BASE_WEIGHT * (b1 + b2) + TIP_WEIGHT * (t1 + t2))
+    return c if c < P.CLOSURE_MAX else P.CLOSURE_MAX
+
+
+def closure_rate(velocities):
+    """The rate of the servo's closure for joint velocities (base 1, tip 1, base 2, tip 2), rad/s."""
+    v1, w1, v2, w2 = velocities
+    return 0.5 * (BASE_WEIGHT * (v1 + v2) + TIP_WEIGHT * (w1 + w2))
+
+
+def joint_torques(servo_torque):
+    """The torque a servo torque (N m at the shaft) puts on each finger joint, N m."""
+    return tuple(servo_torque * s for s in _TORQUE_SHARE)
+
+
+def load(efforts):
+    """The servo torque the tendon carries, N m at the shaft, from the joint efforts (N m,
+    closing positive): the most any joint's motor pulls over its share (a tendon only pulls)."""
+    best = 0.0
+    for e, s in zip(efforts, _TORQUE_SHARE):
+        if e > best * s:
+            best = e / s
+    return best
+
+
+def tension(servo_torque):
+    """The tendon's tension for a servo torque, N."""
+    return servo_torque / (2.0 * SPOOL_RADIUS)
