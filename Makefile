@@ -3,7 +3,7 @@ SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 ARGS ?=
 
-.PHONY: setup sim test bench urdf
+.PHONY: setup sim test test-fast bench fidelity urdf
 setup:
 	bash scripts/setup.sh
 
@@ -13,8 +13,14 @@ sim: setup
 test: setup
 	$(ENV) python -m pytest test $(ARGS)
 
+test-fast: setup
+	$(ENV) python -m pytest test -m "not slow" $(ARGS)
+
 bench: setup
 	$(ENV) python bench/bench_engines.py
+
+fidelity: setup
+	$(ENV) python bench/fidelity.py
 
 urdf: setup
 	$(ENV) python -m sake_sim.model.build_urdf

@@ -174,3 +174,41 @@ def efforts_at(engine, substeps, **options):
     out = {"efforts": b.joint_efforts(), "forces": finger_forces(b)}
     b.close()
     return out
+
+
+#: SAKE's MuJoCo model on a free soup can (HW): pushed 1.45 mm by 1.5 s, creep 3.0 mm in 10 s.
+MUJOCO_PUSH_TIME = 1.5  # s
+MUJOCO_CREEP_TIME = 10.0  # s
+
+
+def push_and_creep(engine, push_time=MUJOCO_PUSH_TIME, creep_time=MUJOCO_CREEP_TIME, **options):
+    """The free soup can, centred: how far a full close pushes it on the floor by
+    ``push_time`` after the goal (m, x-y), and how far it then creeps relative to the
+    palm over ``creep_time`` of holding (m), as HW measured SAKE's MuJoCo model."""
+    b, c = _controller(engine, scene_for("soup_can"), **options)
+    start = b.object_pose("soup_can")[0]
+    c.command(Goal.from_percent(0.0, 100.0))
+    c.run(push_time)
+    here = b.object_pose("soup_can")[0]
+    palm = b.link_pose(names.PALM_LINK)
+    rel0 = M.in_frame(palm, here)
+    c.run(creep_time)
+    rel1 = M.in_frame(b.link_pose(names.PALM_LINK), b.object_pose("soup_can")[0])
+    b.close()
+    return {"push": M.distance(start[:2], here[:2]), "creep": M.distance(rel0, rel1)}
+
+
+def largest_payload(engine, pinch=False, lo=0.1, hi=20.0, iterations=7, **options):
+    """The heaviest pipe held (kg), by bisection between ``lo`` (held) and ``hi`` (not held)
+    in ``iterations`` trials; (lo, hi) if the bracket does not hold."""
+    if not hold_payload(engine, lo, pinch, **options)["held"]:
+        return 0.0
+    if hold_payload(engine, hi, pinch, **options)["held"]:
+        return hi
+    for _ in range(iterations):
+        mid = math.sqrt(lo * hi)  # masses span two decades: bisect in log
+        if hold_payload(engine, mid, pinch, **options)["held"]:
+            lo = mid
+        else:
+            hi = mid
+    return lo
