@@ -39,7 +39,7 @@ def holding(engine):
     b = backends.create(engine)
     b.load(scene_for("soup_can"))
     c = GripperController(b)
-    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    c.command(Goal.from_percent(0.0, 100.0))
     c.run(2.0)
     c.lift_to(0.1)
     c.run(1.5)

@@ -24,7 +24,7 @@ def make(engine, obj="empty"):
 
 def command(c, position, effort, seconds):
     c.reports.clear()
-    c.driver.start(Goal.from_percent(position, effort), c.backend.time, c.tendon)
+    c.command(Goal.from_percent(position, effort))
     c.run(seconds)
     return c.reports[-1] if c.reports else None
 
@@ -74,7 +74,7 @@ def test_hard_close_without_object_closes_until_the_tips_meet(engine):
 
 def test_sensors_stay_quiet_in_free_space_and_on_the_gripper_itself(engine):
     b, c = make(engine)
-    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    c.command(Goal.from_percent(0.0, 100.0))
     for _ in range(int(round(2.5 / c.period))):  # the whole close, fingers touching at the end
         c.step()
         assert all(math.isinf(d) for d in b.proximity_distances())
@@ -143,7 +143,7 @@ def test_same_seed_same_trajectory(engine):
         b.load(scene_for("tennis_ball", position_noise=0.01))
         b.reset(seed=7)
         c = GripperController(b)
-        c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+        c.command(Goal.from_percent(0.0, 100.0))
         traj = []
         for i in range(150):  # 1.5 s
             c.step()

@@ -88,7 +88,7 @@ def test_the_sensors_sampled_are_those_algorithm1_reads():
     assert c.sensors_read() == (0, 2)
     d = c.sensor_distances
     assert math.isinf(d[0]) and math.isinf(d[2]) and math.isnan(d[1]) and math.isnan(d[3])
-    c.driver.start(Goal.from_percent(0.0, 100.0), b.time, c.tendon)
+    c.command(Goal.from_percent(0.0, 100.0))
     while not c.fingers[0].base_stopped and b.time < 3.0:
         c.step()
     assert c.fingers[0].base_stopped

@@ -72,7 +72,7 @@ def test_loads_and_steps_without_nan_or_limit_violation(engine):
     for i in range(int(round(4.0 / c.period))):
         if i % 30 == 0:  # a new goal every 0.3 s
             goal = Goal.from_percent(rng.uniform(0, 100), rng.choice([0, 20, 50, 100]))
-            c.driver.start(goal, b.time, c.tendon)
+            c.command(goal)
         c.step()
         for q, v in zip(b.joint_positions(), b.joint_velocities()):
             assert math.isfinite(q) and math.isfinite(v)

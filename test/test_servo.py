@@ -93,17 +93,28 @@ def test_motor_command_is_a_velocity_source_with_the_stall_torque_as_limit():
 
 
 def test_the_gear_train_keeps_the_tension_a_stalled_close_reached():
-    """Driving, the gear train passes the motor's torque; stalled under load it keeps
-    the largest torque reached, up to the motor's over the back-drive efficiency."""
+    """Driving, the gear train passes the motor's torque; when the motor's torque drops
+    under a load that stands still it sticks and keeps what it held, up to the motor's
+    torque over the back-drive efficiency, until a stronger command or a load that
+    stays below the motor's torque (the object gone)."""
+    from sake_sim.gripper import params as P
     from sake_sim.gripper.servo import GearTrain
     g = GearTrain(efficiency=0.2)
-    assert g.torque(1.0, load=0.2) == 1.0  # closing freely: the motor's torque
-    assert g.torque(1.0, load=1.0) == 1.0  # stalled on the object at full torque
-    assert g.torque(0.13, load=1.0) == pytest.approx(0.65)  # the drop: band 0.13 / 0.2
-    assert g.torque(0.5, load=0.65) == pytest.approx(0.65)  # still stuck, still held
-    assert g.torque(0.13, load=0.05) == pytest.approx(0.13)  # the object gone: winds on
-    assert g.torque(-0.3, load=1.0) == pytest.approx(0.3)  # paying out (opening)
+    assert g.torque(1.0, load=0.2) == 1.0 and not g.stuck  # closing freely: the motor's
+    assert g.torque(1.0, load=1.0) == 1.0 and not g.stuck  # stalled at full torque: the same
+    assert g.torque(0.13, load=1.0, rate=0.5) == 0.13  # the tendon still moving: no stall
     g.torque(1.0, load=1.0)
-    assert GearTrain(efficiency=1.0).torque(0.13, load=1.0) == pytest.approx(0.13)  # no band
+    assert g.torque(0.13, load=1.0) == pytest.approx(0.65) and g.stuck  # band 0.13 / 0.2
+    assert g.torque(0.13, load=0.65) == pytest.approx(0.65)  # stuck, still held
+    for _ in range(P.GEAR_RELEASE_PERIODS - 1):
+        assert g.torque(0.13, load=0.05) == pytest.approx(0.65)  # a dip does not release
+    assert g.torque(0.13, load=0.05) == pytest.approx(0.13) and not g.stuck  # object gone
+    g.torque(1.0, load=1.0)
+    g.torque(0.13, load=1.0)
+    assert g.torque(1.0, load=0.65) == 1.0 and not g.stuck  # a stronger command drives
+    assert g.torque(-0.3, load=1.0) == pytest.approx(0.3)  # paying out (opening)
+    free = GearTrain(efficiency=1.0)  # no band: back-drives at the motor's torque
+    free.torque(1.0, load=1.0)
+    assert free.torque(0.13, load=1.0) == pytest.approx(0.13)
     with pytest.raises(ValueError):
         GearTrain(efficiency=0.0)

@@ -57,6 +57,8 @@ _ROUTE = {"close_base": (1.0 / tendon.BASE_WEIGHT, 0.0),
 #: A joint the tendon does not move is held at its Algorithm 1 target at the servo
 #: loop's own rate, 1/s (KP over the motor's damping, ~45 /s; T times it is 0.45).
 _HOLD_RATE = P.SERVO_KP / (P.SERVO_MOTOR_DAMPING * P.SERVO_TURN_PER_CLOSURE)
+#: A joint this close to its closed stop sits on it, rad (the engines' stop slop).
+_ON_CLOSED_STOP = P.JOINT_UPPER - 0.005
 
 
 class GripperController:
@@ -96,6 +98,7 @@ class GripperController:
         self._version = self.driver.setpoint.version
         self._active = False
         self._move = None  # (mode, closure) of the move the reference is running
+        self._routes = (0.0,) * 4  # joint speed per closure speed, by Algorithm 1's phases
 
     def command(self, goal):
         """Starts a driver goal now, from where the servo is; returns the report of a
@@ -178,18 +181,22 @@ class GripperController:
         T = self.period
         # The one servo: its law on the tendon's closure, its motor, its gear train.
         closure = tendon.closure(q)
-        tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,),
-                                 (tendon.closure_rate(qd),),
+        rate = tendon.closure_rate(qd)
+        tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
                                  sp.torque, T)[0]
         speed, _ = motor_command(tau)
-        held = self.gear_train.torque(tau, tendon.load(self.backend.joint_efforts()))
+        # The joints the tendon moves, less those on their closed stop (the stop, not the
+        # motor, takes their load there: they give no way, like a stalled joint).
+        moving = [w > 0.0 and qj < _ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
+        held = self.gear_train.torque(tau, tendon.load(self.backend.joint_efforts(), moving),
+                                      rate)
         self.servo_torque = held
         self.torques = torques = tendon.joint_torques(held)
         f1, f2 = self.fingers
         b1, t1 = f1.step(new_pos, q[0], q[1], d[0] <= r, d[1] <= r)
         b2, t2 = f2.step(new_pos, q[2], q[3], d[2] <= r, d[3] <= r)
         self.targets = targets = (b1, t1, b2, t2)
-        routes = _ROUTE[f1.phase] + _ROUTE[f2.phase]
+        self._routes = routes = _ROUTE[f1.phase] + _ROUTE[f2.phase]
         # Each joint's motor: the tendon's speed where Algorithm 1 sends it, else held
         # at its target; the tension at its pulley as its limit. A motor never drives a
         # joint into a stop: within the period it at most reaches it.

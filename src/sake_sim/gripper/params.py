@@ -149,6 +149,17 @@ SERVO_TURN_PER_CLOSURE = SERVO_STROKE / CLOSURE_MAX
 #: friction reflected through it is in this range only together with the tendon's
 #: friction over its pulleys: the number stands for the whole transmission.)
 SERVO_BACKDRIVE_EFFICIENCY = HOLDING_EFFORT_FRACTION
+#: The gear train sticks when the tendon's load exceeds the motor's torque by this
+#: ratio (read back through the engine: the joints' motors pull with the limits of
+#: the last period). CHOSEN: above the engines' solver slop on a limit (< 2 %).
+GEAR_STICK_RATIO = 1.02
+#: ... while the tendon's closure moves slower than this, rad/s. CHOSEN: a joint at
+#: its limit while it accelerates (a handover, an impact) is not a stall.
+GEAR_STALL_SPEED = 0.05
+#: Stuck, it drives again after this many control periods in a row with the load
+#: below the motor's torque. CHOSEN: 0.1 s; a single period's dip of the read-back
+#: load must not release a grip.
+GEAR_RELEASE_PERIODS = 10
 #: Friction of the servo back-driven through its 200:1 gears, per joint, N m: all a
 #: released servo resists with, and the least a powered one does. HW gives no
 #: figure. CHOSEN: half the spring preload, so the springs still open a released

@@ -54,14 +54,17 @@ def motor_command(tau, damping=P.SERVO_MOTOR_DAMPING, turn=P.SERVO_TURN_PER_CLOS
 class GearTrain:
     """The torque the servo's gear train holds the tendon with, N m at the shaft.
 
-    A lossy gear either drives or is stuck. It drives while the motor's torque ``tau``
-    exceeds the load the tendon puts on it (the fingers move on with the motor's own
-    torque), or while the motor pays the tendon out (``tau <= 0``). Stalled or
-    back-driven, it holds the largest torque the motor reached, up to
-    |tau| / SERVO_BACKDRIVE_EFFICIENCY (the stuck band), whatever the motor gives now.
+    A lossy gear either drives or is stuck. It drives while the motor's torque
+    ``tau`` can move the tendon's load, passing that torque. It sticks when the
+    tendon stands still under a load above the motor's torque (the driver dropped
+    the torque under a grip, and the joints still pull with what the close
+    reached): then it holds that torque, up to |tau| / SERVO_BACKDRIVE_EFFICIENCY
+    (the stuck band). It drives again as soon as the motor's torque reaches what it
+    holds (a new, stronger command), or once the load has stayed below the motor's
+    torque for GEAR_RELEASE_PERIODS (the fingers move on freely: the object is gone).
     """
 
-    __slots__ = ("efficiency", "held")
+    __slots__ = ("efficiency", "held", "stuck", "_free")
 
     def __init__(self, efficiency=P.SERVO_BACKDRIVE_EFFICIENCY):
         if not 0.0 < efficiency <= 1.0:
@@ -71,16 +74,29 @@ class GearTrain:
 
     def reset(self):
         self.held = 0.0
+        self.stuck = False  # the load holds the motor: the gear train holds the tendon
+        self._free = 0  # periods in a row with the load below the motor's torque
 
-    def torque(self, tau, load):
-        """The torque on the tendon this period for a motor command ``tau`` (N m) and the
-        ``load`` (N m at the shaft) the tendon carried last period."""
-        if tau <= 0.0 or load < tau:
-            self.held = -tau if tau < 0.0 else tau
+    def torque(self, tau, load, rate=0.0):
+        """The torque on the tendon this period for a motor command ``tau`` (N m), the
+        ``load`` (N m at the shaft) the tendon carried last period and the rate of the
+        tendon's closure (rad/s)."""
+        if tau <= 0.0:  # paying the tendon out, or no torque: the gears follow the motor
+            self.stuck = False
+            self.held = -tau
+            return self.held
+        if not self.stuck:
+            if not (load > P.GEAR_STICK_RATIO * tau and abs(rate) < P.GEAR_STALL_SPEED):
+                self.held = tau
+                return self.held
+            self.stuck, self._free = True, 0  # keeps what it held
+        self._free = self._free + 1 if load < tau else 0
+        if tau >= self.held or self._free >= P.GEAR_RELEASE_PERIODS:
+            self.stuck = False
+            self.held = tau
             return self.held
         band = tau / self.efficiency
-        held = self.held if self.held > tau else tau
-        self.held = held if held < band else band
+        self.held = self.held if self.held < band else band
         return self.held
 
 

@@ -51,14 +51,14 @@ def joint_torques(servo_torque):
     return tuple(servo_torque * s for s in _TORQUE_SHARE)
 
 
-def load(efforts):
+def load(efforts, moving):
     """The servo torque the tendon carries, N m at the shaft, from the joint efforts (N m,
-    closing positive): the most any joint's motor pulls over its share (a tendon only pulls)."""
-    best = 0.0
-    for e, s in zip(efforts, _TORQUE_SHARE):
-        if e > best * s:
-            best = e / s
-    return best
+    closing positive): the tension it takes to move the joints whose motion the tendon
+    makes (``moving``, flags per joint), the least over them (the tendon moves while any
+    of them gives way); with none, the most any joint's motor pulls. A tendon only pulls."""
+    pulls = [max(e, 0.0) / s for e, s in zip(efforts, _TORQUE_SHARE)]
+    routed = [p for p, m in zip(pulls, moving) if m]
+    return min(routed) if routed else max(pulls)
 
 
 def tension(servo_torque):
