@@ -4,6 +4,8 @@
        over the YCB tomato soup can, paced at real time. -->
   <arg name="engine" default="bullet" doc="physics engine: bullet or dart"/>
   <arg name="object" default="soup_can" doc="soup_can, coffee_can, cracker_box, sugar_box, mustard_bottle, tennis_ball, baseball, foam_brick, wood_block, empty, or a .urdf path"/>
+  <arg name="scene" default="" doc="a scene file (YAML: objects with positions and yaws); replaces object"/>
+  <arg name="model" default="mesh" doc="gripper model: mesh (SAKE's meshes, convex collision pieces), boxes, or raw-mesh (non-convex collision)"/>
   <arg name="gui" default="false" doc="open pybullet's window (bullet only)"/>
   <arg name="interface" default="driver" doc="driver (interface A, ezgripper_driver, percent) or noetic (interface B, radians)"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
@@ -14,7 +16,9 @@
   <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
 
   <param name="/use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift_description.urdf"/>
+  <!-- robot_description: the model's (raw-mesh shows as mesh: same visuals and frames) -->
+  <arg name="_description_suffix" value="$(eval '_boxes' if arg('model') == 'boxes' else '')"/>
+  <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift$(arg _description_suffix)_description.urdf"/>
 
   <!-- interface A: node "ezgripper", action /ezgripper/<name> -->
   <node if="$(eval arg('interface') == 'driver')" name="ezgripper" pkg="sake_sim"
@@ -25,6 +29,8 @@
     <param name="interface" value="driver"/>
     <param name="engine" value="$(arg engine)"/>
     <param name="object" value="$(arg object)"/>
+    <param name="scene" value="$(arg scene)"/>
+    <param name="model" value="$(arg model)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
@@ -44,6 +50,8 @@
     <rosparam param="gripper_1/servo_ids">[1]</rosparam>
     <param name="engine" value="$(arg engine)"/>
     <param name="object" value="$(arg object)"/>
+    <param name="scene" value="$(arg scene)"/>
+    <param name="model" value="$(arg model)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>

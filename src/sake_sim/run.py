@@ -39,7 +39,7 @@ def main(argv=None):
         m["closing_time"], m["final_closure"],
         "stopped on the object" if m["close_stalled"] else "fully closed"))
     if "held" in m:
-        print("  pushed before contact %.2f mm; lifted %.1f mm; slip %.2f mm; held: %s; "
+        print("  pushed until grasped %.2f mm; lifted %.1f mm; slip %.2f mm; held: %s; "
               "released: %s" % (m["pushed_mm"], m["lifted_mm"], m["slip_mm"],
                                 "yes" if m["held"] else "NO",
                                 "yes" if m["released"] else "NO"))

@@ -11,6 +11,7 @@ from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
+from sake_sim.model.geometry import DEFAULT_MODEL
 
 
 class Ticket:
@@ -106,10 +107,11 @@ class Simulation:
     """Grippers stepping together in lock-step simulated time, one control period a step."""
 
     def __init__(self, grippers, engine="bullet", scene=None, interface="driver", gui=False,
-                 servo_form="standard", timestep=None, calibration_duration=None):
+                 servo_form="standard", timestep=None, calibration_duration=None,
+                 model=DEFAULT_MODEL):
         self.grippers = {}
         for i, (name, ids) in enumerate(grippers.items()):
-            b = backends.create(engine, gui=(gui and i == 0), timestep=timestep)
+            b = backends.create(engine, gui=(gui and i == 0), timestep=timestep, model=model)
             b.load(scene)
             self.grippers[name] = SimGripper(name, ids, b, interface, servo_form,
                                              calibration_duration)

@@ -12,7 +12,7 @@ import abc
 import math
 
 from sake_sim.gripper import params as P
-from sake_sim.model import build_urdf
+from sake_sim.model import build_urdf, geometry
 from sake_sim.model.names import ALL_SENSORS
 
 
@@ -47,11 +47,13 @@ class Backend(abc.ABC):
     #: Engine name as given on the command line.
     name = None
 
-    def __init__(self, timestep=P.PHYSICS_TIMESTEP):
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, model=geometry.DEFAULT_MODEL):
         if not (timestep > 0 and math.isfinite(timestep)):
             raise ValueError("timestep must be positive, got %r" % (timestep,))
         self.timestep = timestep
-        self.urdf_path = build_urdf.ON_LIFT_URDF
+        #: The gripper model (geometry.MODELS): its shape, collision and sensor faces.
+        self.model = geometry.check_model(model)
+        self.urdf_path = build_urdf.sim_urdf(model)
         self._position_targets = None
         self._lift_target = (0.0, 0.0)
 

@@ -29,6 +29,7 @@ from pybullet_utils import bullet_client
 from sake_sim.backends.base import Backend, Contact, spring_torque
 from sake_sim.gripper import params as P
 from sake_sim.model import names, sensors
+from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import distance_from_fraction
 
@@ -52,8 +53,8 @@ class BulletBackend(Backend):
     name = "bullet"
 
     def __init__(self, timestep=P.PHYSICS_TIMESTEP, gui=False, solver="si",
-                 solver_iterations=None):
-        super().__init__(timestep)
+                 solver_iterations=None, model=DEFAULT_MODEL):
+        super().__init__(timestep, model)
         if solver not in SOLVERS:
             raise ValueError("unknown Bullet solver %r; choose one of: %s"
                              % (solver, ", ".join(SOLVERS)))
@@ -104,8 +105,9 @@ class BulletBackend(Backend):
                              linearDamping=0.0, angularDamping=0.0)
         # One batch of rays per sensor link, in that link's frame (sake_sim.model.sensors).
         self._rays = [([a for a, _ in rays], [b for _, b in rays], links[sensor])
-                      for sensor, rays in zip(names.SENSORS, sensors.ray_segments())]
+                      for sensor, rays in zip(names.SENSORS, sensors.ray_segments(self.model))]
         self._objects = {}
+        self._inertial = {}  # object body -> its base's inertial frame in its link frame
         for spec in scene.objects:
             self._objects[spec.name] = self._make_object(spec)
         self.reset(0)
@@ -113,7 +115,14 @@ class BulletBackend(Backend):
     def _make_object(self, spec):
         p = self._p
         if spec.shape == "urdf":
-            body = p.loadURDF(spec.urdf)
+            # Implicit cylinders: by default pybullet turns a URDF cylinder into a convex
+            # hull with a collision margin, and a 90 mm pipe stood 1 mm above the floor.
+            body = p.loadURDF(spec.urdf, flags=p.URDF_USE_IMPLICIT_CYLINDER)
+            # pybullet places a body by its base's centre of mass (inertial frame); the
+            # Backend speaks of the URDF link frame: keep the link -> inertial transform.
+            info = p.getDynamicsInfo(body, -1)
+            if tuple(info[3]) != (0.0, 0.0, 0.0) or tuple(info[4]) != (0.0, 0.0, 0.0, 1.0):
+                self._inertial[body] = (info[3], info[4])
         else:
             if spec.shape == "box":
                 half = [0.5 * s for s in spec.size]
@@ -138,9 +147,8 @@ class BulletBackend(Backend):
         for q_index in self._joints:
             p.resetJointState(self._gripper, q_index, 0.0, 0.0)
         p.resetJointState(self._gripper, self._lift, 0.0, 0.0)
-        for (name, body), xyz in zip(self._objects.items(), self.scene.placements(seed)):
-            p.resetBasePositionAndOrientation(body, xyz, (0, 0, 0, 1))
-            p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
+        for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
+            self.set_object_pose(name, xyz, quat)
         self._torques = [0.0] * 4
         self._position_targets = None
         self._substeps = None  # step() sets the engine's substeps on its first call
@@ -256,10 +264,17 @@ class BulletBackend(Backend):
 
     # --- objects ------------------------------------------------------------
     def object_pose(self, name):
-        return self._p.getBasePositionAndOrientation(self._objects[name])
+        body = self._objects[name]
+        pose = self._p.getBasePositionAndOrientation(body)
+        if body in self._inertial:  # link = inertial * (link -> inertial)^-1
+            pose = self._p.multiplyTransforms(*pose, *self._p.invertTransform(*self._inertial[body]))
+        return pose
 
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         body = self._objects[name]
+        if body in self._inertial:
+            position, orientation = self._p.multiplyTransforms(position, orientation,
+                                                               *self._inertial[body])
         self._p.resetBasePositionAndOrientation(body, position, orientation)
         self._p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
 
@@ -276,9 +291,9 @@ class PoseRenderer:
     from its poses the same way, so filmstrips of both engines look alike.
     """
 
-    def __init__(self, scene, width=320, height=240):
+    def __init__(self, scene, width=320, height=240, model=DEFAULT_MODEL):
         self.width, self.height = width, height
-        self._backend = BulletBackend()
+        self._backend = BulletBackend(model=model)
         self._backend.load(scene)
         p = self._backend.client
         p.changeVisualShape(self._backend._floor, -1, rgbaColor=(0.85, 0.85, 0.8, 1))
@@ -292,7 +307,7 @@ class PoseRenderer:
             p.resetJointState(b._gripper, j, q)
         p.resetJointState(b._gripper, b._lift, lift)
         for name, (xyz, quat) in objects.items():
-            p.resetBasePositionAndOrientation(b._objects[name], xyz, quat)
+            b.set_object_pose(name, xyz, quat)
         view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2)
         proj = p.computeProjectionMatrixFOV(50, self.width / self.height, 0.01, 5.0)
         img = p.getCameraImage(self.width, self.height, view, proj,

@@ -5,7 +5,8 @@ replaced by a fixed one; joint limits are only enforced when asked; springs
 and damping are native (the spring preload toward the open stop is folded
 into the rest position: -k (q - r) - p = -k (q - (r - p / k))); the default
 FCL collision detector gives poor contacts and no ray casts, so Bullet's
-collision detector is the default here, and the proximity rays use its
+collision detector is the default here for the box model and ODE's for the
+meshes (DEFAULT_DETECTOR), and the proximity rays use Bullet's
 ``CollisionGroup.raycast`` against a group holding the objects and floor
 only; ``Contact.force`` reads 0, so contacts report no normal force. The
 finger joints' velocity motors are DART's SERVO actuator; ``World.step(False)``
@@ -17,17 +18,27 @@ reason (see load).
 """
 import math
 import operator
+import os
 
 import dartpy as dart
 import numpy as np
 
 from sake_sim.backends.base import Backend, Contact
 from sake_sim.gripper import params as P
-from sake_sim.model import names, sensors
+from sake_sim.model import build_urdf, geometry, names, sensors
+from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import distance_from_fraction
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
+#: The collision detector per gripper shape. CHOSEN by measurement (urdf/README.md):
+#: boxes: Bullet's (penetration < 0.9 mm, the fastest). Meshes: ODE's. DART hands
+#: every MeshShape, convex piece or not, to Bullet's detector as a concave triangle
+#: soup (btGImpactMeshShape): ~2.5-6 ms a step with the gripper's 24 pieces and
+#: 6-13 mm of penetration in a close on the soup can (also when each piece was
+#: rebuilt as a MultiSphereConvexHullShape); ODE's trimesh colliders take the
+#: same pieces at ~40-90 us a step.
+DEFAULT_DETECTOR = {"boxes": "bullet", "mesh": "ode"}
 #: A joint closer than this to a stop counts as sitting on it, rad (solver slop).
 _ON_STOP = 1e-6
 #: A motor commanded off a stop faster than this lifts that stop until the joint
@@ -50,6 +61,23 @@ def _detector(name):
         return dart.collision.OdeCollisionDetector()
     raise ValueError("unknown DART collision detector %r; choose one of: %s"
                      % (name, ", ".join(COLLISION_DETECTORS)))
+
+
+def parse_urdf(path):
+    """The gripper's Skeleton from one of its URDFs, root welded to the world.
+
+    Meshes named relative to the URDF resolve from its place; package://sake_sim/...
+    (robot_description) through DART's package resource retriever, given this
+    checkout (or install space) as the package's directory."""
+    loader = dart.utils.DartLoader()
+    opts = dart.utils.DartLoaderOptions()
+    opts.mDefaultRootJointType = dart.utils.DartLoaderRootJointType.FIXED
+    loader.setOptions(opts)
+    loader.addPackageDirectory(build_urdf.PACKAGE, os.path.dirname(build_urdf.URDF_DIR))
+    g = loader.parseSkeleton(path)
+    if g is None:
+        raise RuntimeError("DART could not load %s" % path)
+    return g
 
 
 def _iso(position, orientation=(0.0, 0.0, 0.0, 1.0)):
@@ -85,8 +113,11 @@ def _quat(R):
 class DartBackend(Backend):
     name = "dart"
 
-    def __init__(self, timestep=P.PHYSICS_TIMESTEP, collision_detector="bullet"):
-        super().__init__(timestep)
+    def __init__(self, timestep=P.PHYSICS_TIMESTEP, collision_detector=None,
+                 model=DEFAULT_MODEL):
+        super().__init__(timestep, model)
+        if collision_detector is None:
+            collision_detector = DEFAULT_DETECTOR[geometry.shape_of(self.model)]
         if collision_detector not in COLLISION_DETECTORS:
             _detector(collision_detector)  # raises with the list of choices
         self.collision_detector = collision_detector
@@ -102,13 +133,7 @@ class DartBackend(Backend):
         w.getConstraintSolver().setCollisionDetector(detector)
         self._world = w
 
-        loader = dart.utils.DartLoader()
-        opts = dart.utils.DartLoaderOptions()
-        opts.mDefaultRootJointType = dart.utils.DartLoaderRootJointType.FIXED
-        loader.setOptions(opts)
-        g = loader.parseSkeleton(self.urdf_path)
-        if g is None:
-            raise RuntimeError("DART could not load %s" % self.urdf_path)
+        g = parse_urdf(self.urdf_path)
         g.getRootJoint().setTransformFromParentBodyNode(_iso((0.0, 0.0, scene.mount_height)))
         g.enableSelfCollisionCheck()
         g.disableAdjacentBodyCheck()
@@ -160,7 +185,7 @@ class DartBackend(Backend):
         # Per sensor, its body node and a 2n x 4 matrix of homogeneous ray starts then
         # ends (sensor frame): one product with the node's transform puts all its rays
         # in the world, as C-contiguous rows (handed to DART without a copy).
-        segments = sensors.ray_segments()
+        segments = sensors.ray_segments(self.model)
         self._rays_per_sensor = len(segments[0])
         self._sensor_rays = [
             (g.getBodyNode(sensor),
@@ -242,8 +267,8 @@ class DartBackend(Backend):
         g.setVelocities(np.zeros(g.getNumDofs()))
         g.resetCommands()
         g.clearExternalForces()
-        for (name, sk), xyz in zip(self._objects.items(), self.scene.placements(seed)):
-            self.set_object_pose(name, xyz)
+        for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
+            self.set_object_pose(name, xyz, quat)
         self._world.setTime(0.0)
         self._steps = 0
         self._torques = [0.0] * 4

@@ -20,7 +20,7 @@ from sake_sim.compare import report
 from sake_sim.compare.trial import run_trial
 from sake_sim.compare.variants import DEFAULT_OBJECTS, DEFAULT_VARIANTS, VARIANTS, resolve
 from sake_sim.gripper.params import PALM_CLEARANCE
-from sake_sim.scenes.objects import object_names
+from sake_sim.scenes.objects import load_scene, object_names
 
 
 def _one(task):
@@ -63,6 +63,8 @@ def main(argv=None):
                     help="from: %s" % ", ".join(VARIANTS))
     ap.add_argument("--objects", nargs="+", default=list(DEFAULT_OBJECTS),
                     help="from: %s" % ", ".join(object_names()))
+    ap.add_argument("--scene", help="a scene file (YAML) instead of --objects: its objects "
+                    "stand where it says, and the trials grasp its first one")
     ap.add_argument("--seeds", type=int, default=3, help="trials per object and variant")
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
     ap.add_argument("--out", default="compare_out")
@@ -73,7 +75,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         variants = resolve(args.variants)
-        bad = [o for o in args.objects if o not in object_names()]
+        if args.scene:
+            scene = load_scene(args.scene)  # every mistake in the file is an error now
+            if not scene.objects:
+                raise ValueError("scene file %s has no objects to grasp" % args.scene)
+            args.objects = [args.scene]
+        bad = [o for o in args.objects if o not in object_names() and o != args.scene]
         if bad:
             raise ValueError("unknown object(s) %s; choose from: %s"
                              % (", ".join(bad), ", ".join(object_names())))

@@ -52,9 +52,32 @@ def rotation_deg(q0, q1):
     return math.degrees(2.0 * math.acos(min(1.0, dot)))
 
 
-def pushed_mm(start, at_first_contact):
-    """How far the object slid on the floor before the fingers closed on it, mm (x-y)."""
-    return 1000.0 * distance(start[:2], at_first_contact[:2])
+def pushed_mm(start, at_grasp):
+    """How far the object slid on the floor between two positions, mm (x-y)."""
+    return 1000.0 * distance(start[:2], at_grasp[:2])
+
+
+def grasp_holds(touching_fingers, fingers=("1", "2")):
+    """The grasp holds once every finger presses the object (a contact on any of its links)."""
+    return set(fingers) <= set(touching_fingers)
+
+
+def push_until_grasp(track):
+    """Push-away: the object's x-y travel from the start of the close until the grasp
+    holds (the first sample where both fingers press it), mm, and that sample's index.
+
+    ``track``: samples from the start of the close, each (object position, the
+    fingers touching it). A grasp that never holds counts the travel to the last
+    sample, index None. Pushing before the first contact and after it (one finger
+    shoving the object into the other) both count: what stops it is the grasp.
+    """
+    if not track:
+        return 0.0, None
+    start = track[0][0]
+    for i, (position, touching) in enumerate(track):
+        if grasp_holds(touching):
+            return pushed_mm(start, position), i
+    return pushed_mm(start, track[-1][0]), None
 
 
 def rms(values):

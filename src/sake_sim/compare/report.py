@@ -4,10 +4,10 @@ import math
 
 from sake_sim.compare import metrics as M
 
-SUMMARY_KEYS = ("slip_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms",
+SUMMARY_KEYS = ("slip_mm", "creep_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms",
                 "closing_time", "real_time_factor", "steps_per_s")
 CSV_KEYS = ("variant", "object", "seed", "engine", "palm_clearance", "held", "released", "lifted_mm", "slip_mm",
-            "slip_hold_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms", "closing_time",
+            "creep_mm", "tilt_deg", "pushed_mm", "grasp_time", "max_penetration_mm", "jitter_rms", "closing_time",
             "close_stalled", "final_closure", "joints_after_hold", "steps", "steps_per_s",
             "real_time_factor", "error")
 #: Filmstrip frames: (stage, fraction through that stage).
@@ -41,9 +41,9 @@ def groups(trials):
 
 
 def summary_markdown(trials):
-    lines = ["| variant | object | trials | held | slip (mm) | tilt (deg) | pushed (mm) "
-             "| max pen. (mm) | jitter (rad/s) | close (s) | x real time |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| variant | object | trials | held | slip (mm) | creep 10 s (mm) | tilt (deg) "
+             "| pushed (mm) | max pen. (mm) | jitter (rad/s) | close (s) | x real time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (variant, obj), ts in sorted(groups(trials).items()):
         a = M.aggregate(ts, SUMMARY_KEYS)
 
@@ -55,8 +55,9 @@ def summary_markdown(trials):
         held = "%d/%d" % (sum(1 for t in ts if t.get("held")), len(ts))
         if errors:
             held += " (%d diverged)" % errors
-        lines.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %.1f |" % (
-            variant, obj, len(ts), held, ms("slip_mm"), ms("tilt_deg"), ms("pushed_mm", 2),
+        lines.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %.1f |" % (
+            variant, obj, len(ts), held, ms("slip_mm"), ms("creep_mm"), ms("tilt_deg"),
+            ms("pushed_mm", 2),
             ms("max_penetration_mm", 2), ms("jitter_rms", 3), ms("closing_time", 2),
             a["real_time_factor"][0]))
     return "\n".join(lines) + "\n"
@@ -71,13 +72,14 @@ def plot_metrics(trials, path):
     variants = sorted({v for v, _ in g})
     objects = sorted({o for _, o in g})
     panels = (("success rate", None), ("slip_mm", "slip relative to palm (mm)"),
+              ("creep_mm", "creep over the 10 s lifted hold (mm)"),
               ("tilt_deg", "object rotation in the grasp (deg)"),
               ("max_penetration_mm", "largest penetration (mm)"),
               ("jitter_rms", "finger jitter while holding (rad/s RMS)"),
-              ("pushed_mm", "pushed before contact (mm)"),
+              ("pushed_mm", "pushed until both fingers press (mm)"),
               ("closing_time", "closing time (s)"),
               ("real_time_factor", "x real time (one core)"))
-    fig, axes = plt.subplots(2, 4, figsize=(19, 7.5))
+    fig, axes = plt.subplots(3, 3, figsize=(16, 11))
     width = 0.8 / max(len(variants), 1)
     for ax, (key, title) in zip(axes.flat, panels):
         for i, v in enumerate(variants):
@@ -110,14 +112,16 @@ def filmstrip(rec, obj, path, label):
     from sake_sim.backends.bullet import PoseRenderer
     from sake_sim.scenes.objects import scene_for
 
-    renderer = PoseRenderer(scene_for(obj, palm_clearance=rec.palm_clearance))
+    scene = scene_for(obj, palm_clearance=rec.palm_clearance)
+    name = scene.objects[0].name if scene.objects else None
+    renderer = PoseRenderer(scene, model=rec.model)
     tiles = []
     for stage, frac in FRAMES:
         rows = [r for r in rec.rows if r["stage"] == stage]
         if not rows:
             continue
         r = rows[min(int(frac * (len(rows) - 1)), len(rows) - 1)]
-        objects = {obj: (r["object"], r["object_orientation"])} if "object" in r else {}
+        objects = {name: (r["object"], r["object_orientation"])} if "object" in r else {}
         rgb = renderer.draw(r["q"], r["lift"], objects)
         img = Image.fromarray(rgb, "RGB")
         ImageDraw.Draw(img).text((6, 6), "%s  t=%.2f s" % (stage, r["t"]), fill=(0, 0, 0))

@@ -13,16 +13,24 @@ from sake_sim.gripper.controller import GripperController, ticks
 from sake_sim.gripper.driver import Goal
 from sake_sim.compare import metrics as M
 from sake_sim.model import names
+from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.scenes.objects import scene_for
 
 LIFT_HEIGHT = 0.10  # m, the lift of the paper's sequence (issue 4)
-HOLD_TIME = 2.0  # s
+#: s, the lifted hold; the object's creep relative to the palm is measured over it.
+#: CHOSEN (issue 11): 10 s shows slow slip (up to 22 mm on the box model) that 2 s hid.
+HOLD_TIME = 10.0
+#: Seeded random turn of the object about z, rad (uniform within +-). CHOSEN: an object
+#: set down by eye under the gripper, as the +-1 cm position offset.
+YAW_NOISE = math.radians(15.0)
 SHAKE_AMPLITUDE = 0.01  # m, vertical
 SHAKE_FREQUENCY = 2.0  # Hz
 SHAKE_TIME = 1.0  # s
 CLOSE_TIMEOUT = 4.0  # s
 RECORD_PERIOD = 0.01  # s between samples of the recorded trajectory
-CONTACT_PERIOD = 0.01  # s between contact reads (penetration, first touch)
+CONTACT_PERIOD = 0.01  # s between contact reads (penetration, when the grasp holds)
+#: Which finger each gripper link belongs to (the palm to none).
+FINGER_OF_LINK = {names.link_of(f, s): f for f in names.FINGERS for s in names.SEGMENTS}
 
 
 def in_palm_frame(backend, point):
@@ -32,9 +40,10 @@ def in_palm_frame(backend, point):
 class Recorder:
     """Samples of time, joints, phases, sensors, object and palm, every RECORD_PERIOD."""
 
-    def __init__(self, palm_clearance=P.PALM_CLEARANCE):
+    def __init__(self, palm_clearance=P.PALM_CLEARANCE, model=DEFAULT_MODEL):
         self.rows = []
         self.palm_clearance = palm_clearance  # the scene's, so a renderer can rebuild it
+        self.model = model  # the gripper model, drawn the same
 
     def sample(self, c, obj, stage):
         b = c.backend
@@ -48,17 +57,21 @@ class Recorder:
 
 def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
               servo_form="standard", timestep=None, position_noise=0.01, effort=100.0,
-              palm_clearance=P.PALM_CLEARANCE, record=False, **engine_options):
+              palm_clearance=P.PALM_CLEARANCE, record=False, yaw_noise=YAW_NOISE,
+              **engine_options):
     """Runs one trial; returns (metrics dict, Recorder or None).
 
-    ``palm_clearance`` is the grasp height: the gap between the palm and the object's
-    top when the fingers close, m.
+    ``obj``: a YCB name, a URDF path or a scene file (the trial grasps its first
+    object). ``palm_clearance`` is the grasp height: the gap between the palm and the
+    object's top when the fingers close, m. ``engine_options`` go to backends.create
+    (e.g. ``model``, the gripper model).
     """
     b = backends.create(engine, timestep=timestep, **engine_options)
-    b.load(scene_for(obj, position_noise=position_noise, palm_clearance=palm_clearance))
+    b.load(scene_for(obj, position_noise=position_noise, palm_clearance=palm_clearance,
+                     yaw_noise=yaw_noise))
     b.reset(seed)
     c = GripperController(b, servo_form=servo_form, actuation=actuation)
-    rec = Recorder(palm_clearance) if record else None
+    rec = Recorder(palm_clearance, b.model) if record else None
     c.sense_all = record  # a record shows all four sensors, not only those Algorithm 1 reads
     m = {"object": obj, "engine": engine, "seed": seed, "actuation": actuation,
          "timestep": b.timestep, "control_period": c.period, "palm_clearance": palm_clearance}
@@ -69,7 +82,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     record_every = ticks(RECORD_PERIOD, c.period)
     contact_every = ticks(CONTACT_PERIOD, c.period)
     max_pen = [0.0]
-    first_contact = [None]
+    track = None  # from the start of the close until the grasp holds: (position, fingers)
 
     def advance(seconds, stage, each=None):
         n = ticks(seconds, c.period)
@@ -82,8 +95,10 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
                 contacts = b.contacts()
                 for ct in contacts:
                     max_pen[0] = max(max_pen[0], ct.penetration)
-                if contacts and first_contact[0] is None:
-                    first_contact[0] = b.object_pose(name)[0]
+                if track is not None and not (track and M.grasp_holds(track[-1][1])):
+                    fingers = {FINGER_OF_LINK[ct.link] for ct in contacts
+                               if ct.object == name and ct.link in FINGER_OF_LINK}
+                    track.append((b.object_pose(name)[0], fingers))
             if rec and steps[0] % record_every == 0:
                 rec.sample(c, name, stage)
 
@@ -93,6 +108,8 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     advance(0.3, "open")
     c.reports.clear()
     t_close = b.time
+    if name:
+        track = [(b.object_pose(name)[0], set())]
     c.driver.start(Goal.from_percent(0.0, effort), b.time, c.tendon)
     while not c.reports and b.time - t_close < CLOSE_TIMEOUT:
         advance(0.01, "close")
@@ -101,8 +118,9 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     m["close_stalled"] = bool(report and report.stalled)
     m["final_closure"] = c.tendon
     if name:
-        touched = first_contact[0] or b.object_pose(name)[0]
-        m["pushed_mm"] = M.pushed_mm(start, touched)
+        m["pushed_mm"], at = M.push_until_grasp(track)
+        m["grasp_time"] = at * CONTACT_PERIOD if at is not None else math.nan
+        track = None
     c.lift_to(LIFT_HEIGHT)
     advance(1.875 * LIFT_HEIGHT / P.LIFT_SPEED + 0.3, "lift")  # min-jerk at LIFT_SPEED, settle
     rel0 = in_palm_frame(b, b.object_pose(name)[0]) if name else None
@@ -110,8 +128,8 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     advance(HOLD_TIME, "hold", lambda _: velocities.extend(b.joint_velocities()))
     m["joints_after_hold"] = b.joint_positions()
     m["jitter_rms"] = M.rms(velocities)
-    if name:
-        m["slip_hold_mm"] = M.slip_mm(rel0, in_palm_frame(b, b.object_pose(name)[0]))
+    if name:  # creep: slip relative to the palm over the lifted hold
+        m["creep_mm"] = M.slip_mm(rel0, in_palm_frame(b, b.object_pose(name)[0]))
 
     def shake(i):
         w = 2 * math.pi * SHAKE_FREQUENCY
@@ -145,7 +163,8 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
 
 
 def tip_gap(backend):
-    """Distance between the two fingertip ends (tip box far face centres), m."""
+    """Distance between the two fingertip ends (the tip link's far end on its x axis,
+    the same point on either model), m."""
     ends = []
     for finger in names.FINGERS:
         (x, y, z), q = backend.link_pose(names.link_of(finger, "tip"))

@@ -18,6 +18,12 @@ VARIANTS = {
     # the paper's underactuation against a plain position-controlled coupled gripper
     "bullet-coupled": dict(engine="bullet", actuation="coupled"),
     "dart-coupled": dict(engine="dart", actuation="coupled"),
+    # gripper models (model.geometry.MODELS): the default is SAKE's meshes with convex
+    # collision pieces; one box per link; the raw non-convex meshes as collision
+    "bullet-boxes": dict(engine="bullet", model="boxes"),
+    "dart-boxes": dict(engine="dart", model="boxes"),
+    "bullet-raw-mesh": dict(engine="bullet", model="raw-mesh"),
+    "dart-raw-mesh": dict(engine="dart", model="raw-mesh"),
 }
 
 DEFAULT_VARIANTS = ("bullet", "dart", "dart-ode", "bullet-coupled", "dart-coupled")

@@ -1,8 +1,11 @@
-"""Generates the EZGripper URDFs in ``urdf/`` from :mod:`sake_sim.gripper.params`.
+"""Generates the EZGripper URDFs in ``urdf/`` from :mod:`sake_sim.gripper.params`
+and SAKE's meshes (urdf/meshes/).
 
 The URDF is derived, not hand-edited, so that every number has one source.
 Run ``python -m sake_sim.model.build_urdf`` after changing a parameter; a test
-fails when the committed files are stale.
+fails when the committed files are stale. One URDF per gripper model
+(:data:`sake_sim.model.geometry.MODELS`); :func:`sim_urdf` is the one place a
+model name becomes a file.
 """
 import argparse
 import math
@@ -10,49 +13,90 @@ import os
 from xml.sax.saxutils import quoteattr
 
 from sake_sim.gripper import params as P
-from sake_sim.model import names
+from sake_sim.model import decompose, geometry, names
+from sake_sim.model.geometry import DEFAULT_MODEL, MODELS, box_of  # noqa: F401 (box_of: API)
 
 URDF_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", "urdf"))
-GRIPPER_URDF = os.path.join(URDF_DIR, "ezgripper_dual_gen2.urdf")
-ON_LIFT_URDF = os.path.join(URDF_DIR, "ezgripper_on_lift.urdf")
+#: How the URDFs name their meshes: the engines' URDFs (sim_urdf) by paths
+#: relative to the URDF, which pybullet and DART resolve from the file's place
+#: (pybullet would look for package://sake_sim/... in a folder named sake_sim,
+#: which a checkout need not be); the ROS tools' (robot_description, the gripper
+#: alone) as package://sake_sim/urdf/..., which rviz resolves through the ROS
+#: package path and DART through its package resource retriever.
+PACKAGE = "sake_sim"
+PACKAGE_URI = "package://%s/urdf/" % PACKAGE
+_SUFFIX = {"mesh": "", "boxes": "_boxes", "raw-mesh": "_raw_mesh"}
+
+
+def _path(stem, model, tail=""):
+    return os.path.join(URDF_DIR, "%s%s%s.urdf" % (stem, _SUFFIX[model], tail))
+
+
+def sim_urdf(model=DEFAULT_MODEL):
+    """The URDF the engines load for a gripper model (the gripper on its lift)."""
+    return _path("ezgripper_on_lift", geometry.check_model(model))
+
+
+def description_urdf(model=DEFAULT_MODEL):
+    """``robot_description`` for a model: its on-lift URDF with an inertia-free root
+    (the raw-mesh model shows as the mesh model: same visuals and frames)."""
+    return _path("ezgripper_on_lift", "boxes" if model == "boxes" else "mesh", "_description")
+
+
+def gripper_urdf_path(model=DEFAULT_MODEL):
+    return _path("ezgripper_dual_gen2", "boxes" if model == "boxes" else "mesh")
+
+
+GRIPPER_URDF = gripper_urdf_path()
+ON_LIFT_URDF = sim_urdf()
 #: ``robot_description`` of the simulator: ON_LIFT_URDF with an inertia-free root.
-DESCRIPTION_URDF = os.path.join(URDF_DIR, "ezgripper_on_lift_description.urdf")
+DESCRIPTION_URDF = description_urdf()
 
 _MOUNT_MASS = 1.0  # kg, CHOSEN: the mount is welded to the world, mass irrelevant.
 _SENSOR_MASS = 1e-4  # kg, CHOSEN: sensor frames carry no real mass.
-
-
-def box_of(extent):
-    """Size and centre of an axis-aligned box given (min, max) per axis."""
-    size = tuple(hi - lo for lo, hi in extent)
-    centre = tuple(0.5 * (lo + hi) for lo, hi in extent)
-    return size, centre
-
-
-def box_inertia(mass, size):
-    """Principal moments of a solid box about its centre, kg m^2."""
-    x, y, z = size
-    return (mass * (y * y + z * z) / 12.0, mass * (x * x + z * z) / 12.0,
-            mass * (x * x + y * y) / 12.0)
-
-
 def _v(t):
     return " ".join("%.6g" % c for c in t)
 
 
-def _link(name, mass=None, size=None, centre=None, friction=None, collide=True):
+def _uri(path, ros):
+    rel = os.path.relpath(path, URDF_DIR).replace(os.sep, "/")
+    return PACKAGE_URI + rel if ros else rel
+
+
+def _geometries(part, model, ros):
+    """(visual, [collisions]) geometry XML of a link for a model ('palm', 'base', 'tip');
+    ``ros``: meshes as package:// resources, else relative to the URDF."""
+    if model == "boxes":
+        size, centre = box_of(geometry._EXTENTS[part])
+        box = '<origin xyz="%s" rpy="0 0 0"/><geometry><box size="%s"/></geometry>' % (
+            _v(centre), _v(size))
+        return box, [box]
+
+    def mesh(path):
+        return '<origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="%s"/></geometry>' % (
+            _uri(path, ros))
+    stl = os.path.join(decompose.VISUAL_DIR, geometry.MESH_FILES[part])
+    if model == "raw-mesh":
+        return mesh(stl), [mesh(stl)]
+    return mesh(stl), [mesh(p) for p in decompose.pieces(geometry.MESH_FILES[part])]
+
+
+def _link(name, mass=None, part=None, model=None, friction=None, ros=False):
     out = ["  <link name=%s>" % quoteattr(name)]
     if mass is not None:
-        ixx, iyy, izz = box_inertia(mass, size) if size else (1e-8, 1e-8, 1e-8)
+        if part is None:
+            centre, inertia = (0.0, 0.0, 0.0), ((1e-8, 0, 0), (0, 1e-8, 0), (0, 0, 1e-8))
+        else:
+            centre, inertia = geometry.inertial(part, geometry.shape_of(model))
+        (ixx, ixy, ixz), (_, iyy, iyz), (_, _, izz) = inertia
         out.append('    <inertial><origin xyz="%s" rpy="0 0 0"/><mass value="%.6g"/>'
-                   '<inertia ixx="%.6g" ixy="0" ixz="0" iyy="%.6g" iyz="0" izz="%.6g"/></inertial>'
-                   % (_v(centre or (0, 0, 0)), mass, ixx, iyy, izz))
-    if size:
-        geom = '<origin xyz="%s" rpy="0 0 0"/><geometry><box size="%s"/></geometry>' % (
-            _v(centre), _v(size))
-        out.append("    <visual>%s<material name=\"sake_grey\"/></visual>" % geom)
-        if collide:
-            out.append("    <collision>%s</collision>" % geom)
+                   '<inertia ixx="%.6g" ixy="%.6g" ixz="%.6g" iyy="%.6g" iyz="%.6g" izz="%.6g"/>'
+                   '</inertial>' % (_v(centre), mass, ixx, ixy, ixz, iyy, iyz, izz))
+    if part is not None:
+        visual, collisions = _geometries(part, model, ros)
+        out.append("    <visual>%s<material name=\"sake_grey\"/></visual>" % visual)
+        for c in collisions:
+            out.append("    <collision>%s</collision>" % c)
     if friction is not None:
         # pybullet reads lateral friction from <contact>; DART from the backend.
         out.append('    <contact><lateral_friction value="%.6g"/></contact>' % friction)
@@ -76,16 +120,13 @@ def _joint(name, kind, parent, child, xyz, rpy, axis=None, lower=None, upper=Non
     return "\n".join(out)
 
 
-def gripper_body():
+def gripper_body(model, ros):
     """Links and joints of the gripper, palm first (no root declaration)."""
-    parts = []
-    size, centre = box_of(P.PALM_EXTENT)
-    parts.append(_link(names.PALM_LINK, P.PALM_MASS, size, centre, P.FINGER_FRICTION))
+    parts = [_link(names.PALM_LINK, P.PALM_MASS, "palm", model, P.FINGER_FRICTION, ros)]
     for i, finger in enumerate(names.FINGERS):
-        for segment, extent in (("base", P.BASE_LINK_EXTENT), ("tip", P.TIP_LINK_EXTENT)):
+        for segment in names.SEGMENTS:
             link = names.link_of(finger, segment)
-            size, centre = box_of(extent)
-            parts.append(_link(link, P.FINGER_LINK_MASS, size, centre, P.FINGER_FRICTION))
+            parts.append(_link(link, P.FINGER_LINK_MASS, segment, model, P.FINGER_FRICTION, ros))
             joint = names.joint_of(finger, segment)
             parent = names.PALM_LINK if segment == "base" else names.link_of(finger, "base")
             xyz = P.KNUCKLE_XYZ[i] if segment == "base" else P.TIP_JOINT_XYZ
@@ -93,51 +134,55 @@ def gripper_body():
             parts.append(_joint(joint, "revolute", parent, link, xyz, rpy, (0, 1, 0),
                                 P.JOINT_LOWER, P.JOINT_UPPER, P.JOINT_TORQUE_AT_FULL_EFFORT,
                                 P.JOINT_VELOCITY_LIMIT, P.JOINT_DAMPING))
-            # The proximity sensor frame: centre of the inner (-z) face, x along the ray.
+            # The proximity sensor frame on the inner face, x along the face normal
+            # (sensor_msgs/Range's axis), z along the face (geometry.sensor_face).
             sensor = names.sensor_of(finger, segment)
-            (x0, x1), _, (z0, _) = extent
+            face = geometry.sensor_face(segment, geometry.shape_of(model))
             parts.append(_link(sensor, _SENSOR_MASS))
-            parts.append(_joint(sensor + "_joint", "fixed", link, sensor,
-                                (0.5 * (x0 + x1), 0.0, z0), (0.0, math.pi / 2, 0.0)))
+            parts.append(_joint(sensor + "_joint", "fixed", link, sensor, face.origin,
+                                (0.0, face.pitch, 0.0)))
     return parts
 
 
-def gripper_urdf():
+def gripper_urdf(model=DEFAULT_MODEL):
     """The gripper alone, palm as root (for RViz or mounting on an arm)."""
     head = ['<?xml version="1.0"?>',
             "<!-- Generated by sake_sim.model.build_urdf from sake_sim/gripper/params.py."
             " Do not edit; see urdf/README.md. -->",
             '<robot name="ezgripper_dual_gen2">',
             '  <material name="sake_grey"><color rgba="0.25 0.25 0.28 1"/></material>']
-    return "\n".join(head + gripper_body() + ["</robot>", ""])
+    return "\n".join(head + gripper_body(model, ros=True) + ["</robot>", ""])
 
 
-def on_lift_urdf(mount_inertial=True):
+def on_lift_urdf(for_ros=False, model=DEFAULT_MODEL):
     """The gripper hanging palm-down from a vertical lift axis (the simulator's model).
 
     The mount link is the root (welded to the world at the scene's mount height);
     the lift joint moves the palm along world z, positive up. The palm's x axis
-    (the approach direction) points down. Without ``mount_inertial`` (the
-    ``robot_description`` for ROS tools) the root has no inertia: KDL, under
-    robot_state_publisher, warns about a root link with one, while pybullet
-    warns about a link without one (the mount's mass is irrelevant: welded).
+    (the approach direction) points down. ``for_ros`` (the ``robot_description``
+    for ROS tools): the root has no inertia (KDL, under robot_state_publisher,
+    warns about a root link with one, while pybullet warns about a link without
+    one; the mount's mass is irrelevant: welded), and meshes are package:// URIs.
     """
     head = ['<?xml version="1.0"?>',
             "<!-- Generated by sake_sim.model.build_urdf from sake_sim/gripper/params.py."
             " Do not edit; see urdf/README.md. -->",
             '<robot name="ezgripper_on_lift">',
             '  <material name="sake_grey"><color rgba="0.25 0.25 0.28 1"/></material>',
-            _link(names.MOUNT_LINK, _MOUNT_MASS if mount_inertial else None),
+            _link(names.MOUNT_LINK, None if for_ros else _MOUNT_MASS),
             # rpy (0, pi/2, 0) turns palm x to world -z, so world +z is palm -x.
             _joint(names.LIFT_JOINT, "prismatic", names.MOUNT_LINK, names.PALM_LINK,
                    (0, 0, 0), (0.0, math.pi / 2, 0.0), (-1, 0, 0), P.LIFT_LOWER,
                    P.LIFT_UPPER, P.LIFT_FORCE, P.LIFT_SPEED)]
-    return "\n".join(head + gripper_body() + ["</robot>", ""])
+    return "\n".join(head + gripper_body(model, ros=for_ros) + ["</robot>", ""])
 
 
 def outputs():
-    return {GRIPPER_URDF: gripper_urdf(), ON_LIFT_URDF: on_lift_urdf(),
-            DESCRIPTION_URDF: on_lift_urdf(mount_inertial=False)}
+    out = {sim_urdf(m): on_lift_urdf(model=m) for m in MODELS}
+    for m in ("mesh", "boxes"):
+        out[gripper_urdf_path(m)] = gripper_urdf(m)
+        out[description_urdf(m)] = on_lift_urdf(for_ros=True, model=m)
+    return out
 
 
 def main(argv=None):

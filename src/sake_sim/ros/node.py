@@ -36,7 +36,7 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import ticks
 from sake_sim.gripper.driver import Outcome
-from sake_sim.model import build_urdf, names
+from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import interface
 from sake_sim.scenes import objects
@@ -169,6 +169,8 @@ class SimNode:
         rospy.get_param("~baudrate", 57600)
         engine = rospy.get_param("~engine", "bullet")
         obj = rospy.get_param("~object", "soup_can")
+        scene_file = rospy.get_param("~scene", "")  # a scene file replaces ~object
+        model = rospy.get_param("~model", geometry.DEFAULT_MODEL)
         gui = bool(rospy.get_param("~gui", False))
         self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
         self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
@@ -182,12 +184,16 @@ class SimNode:
             raise ValueError("unknown engine %r; valid: %s" % (engine, ", ".join(backends.ENGINES)))
         if not (math.isfinite(self.rate) and self.rate >= 0):
             raise ValueError("~real_time_factor must be >= 0 (0 = unpaced), got %r" % self.rate)
-        scene = objects.scene_for(obj)
+        if model not in geometry.MODELS:
+            raise ValueError("unknown model %r; valid: %s" % (model, ", ".join(geometry.MODELS)))
+        scene = objects.scene_for(scene_file or obj)
+        if scene_file:
+            obj = scene_file
         rules = "noetic" if self.interface == "noetic" else "driver"
         self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules,
-                              calibration_duration=calibration)
+                              calibration_duration=calibration, model=model)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
-            with open(build_urdf.DESCRIPTION_URDF) as f:
+            with open(build_urdf.description_urdf(model)) as f:
                 rospy.set_param("robot_description", f.read())
         self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
@@ -202,8 +208,8 @@ class SimNode:
         self.several = len(self.endpoints) > 1
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
-        rospy.loginfo("sake_sim: %d gripper(s) %s on %s over %s, interface %s",
-                      len(grippers), list(grippers), engine, obj, self.interface)
+        rospy.loginfo("sake_sim: %d gripper(s) %s (%s model) on %s over %s, interface %s",
+                      len(grippers), list(grippers), model, engine, obj, self.interface)
 
     def _gripper_params(self):
         """Gripper names -> servo ids, action names, namespaces, per interface."""

@@ -1,0 +1,138 @@
+"""Objects placed by their own extent, scene files, yaw: engine-free and on each engine."""
+import math
+import os
+
+import pytest
+
+from sake_sim import backends
+from sake_sim.gripper import params as P
+from sake_sim.model import names
+from sake_sim.scenes.objects import PALM_DEPTH, load_scene, scene_for, urdf_extent
+
+ASSETS = os.path.join(os.path.dirname(__file__), "assets")
+PIPE = os.path.join(ASSETS, "pipe_90mm.urdf")
+CUBE = os.path.join(ASSETS, "cube_20mm.urdf")
+SCENE = os.path.join(ASSETS, "scene_two.yaml")
+MARGIN = 0.0012  # m: the largest collision margin of the engines (pybullet's 1 mm on meshes)
+
+
+def test_urdf_extent_comes_from_the_collision_geometry():
+    (x0, x1), (y0, y1), (z0, z1) = urdf_extent(PIPE)  # a cylinder 45 mm above its origin
+    assert (z0, z1) == pytest.approx((0.0, 0.09), abs=1e-9)
+    assert (x0, x1) == pytest.approx((-0.03, 0.03), abs=1e-6)
+    assert (y0, y1) == pytest.approx((-0.03, 0.03), abs=1e-6)
+    (_, _), (_, _), (z0, z1) = urdf_extent(CUBE)  # a mesh, 5 mm above its origin
+    assert (z0, z1) == pytest.approx((-0.005, 0.015), abs=1e-9)
+
+
+@pytest.mark.parametrize("path, height", [(PIPE, 0.09), (CUBE, 0.02)])
+def test_a_urdf_object_stands_on_the_floor_and_the_palm_clears_its_top(path, height):
+    scene = scene_for(path)
+    assert scene.objects[0].height == pytest.approx(height, abs=1e-9)
+    (xyz, quat), = scene.placements(0)
+    assert xyz[2] == pytest.approx(-urdf_extent(path)[2][0])  # bottom on the floor
+    palm_face = scene.mount_height - PALM_DEPTH
+    assert palm_face - height == pytest.approx(P.PALM_CLEARANCE)
+
+
+def _lowest_point(engine_backend, name, path):
+    """World z of the object's lowest collision point, from its pose and extent."""
+    from sake_sim.compare.metrics import rotate
+    (x, y, z), q = engine_backend.object_pose(name)
+    (x0, x1), (y0, y1), (z0, z1) = urdf_extent(path)
+    return min(z + rotate(q, (cx, cy, cz))[2] for cx in (x0, x1) for cy in (y0, y1)
+               for cz in (z0, z1))
+
+
+@pytest.mark.parametrize("engine", backends.ENGINES)
+@pytest.mark.parametrize("path", [PIPE, CUBE])
+def test_a_urdf_object_rests_where_it_was_placed_in_each_engine(engine, path):
+    """Neither sunk into the floor nor dropped onto it: after 1 s it has moved by less
+    than a collision margin (pybullet gives a URDF's mesh a 1 mm margin, so the
+    cube settles 1 mm up there; before the extent was used, a 90 mm object started
+    30 mm deep in the floor), and the palm hangs the clearance above its top."""
+    b = backends.create(engine)
+    scene = scene_for(path)
+    b.load(scene)
+    name = scene.objects[0].name
+    start = b.object_pose(name)[0]
+    assert _lowest_point(b, name, path) == pytest.approx(0.0, abs=1e-6)
+    b.step(1000)
+    end = b.object_pose(name)[0]
+    assert math.dist(start, end) < MARGIN, (start, end)
+    assert abs(_lowest_point(b, name, path)) < MARGIN
+    palm_z = b.link_pose(names.PALM_LINK)[0][2]
+    top = _lowest_point(b, name, path) + scene.objects[0].height
+    assert palm_z - PALM_DEPTH - top == pytest.approx(P.PALM_CLEARANCE, abs=MARGIN)
+    b.close()
+
+
+def test_a_scene_file_places_several_objects_with_their_yaws():
+    scene = load_scene(SCENE)
+    assert [o.name for o in scene.objects] == ["pipe_90mm", "can"]
+    assert scene.palm_clearance == 0.01
+    assert scene.mount_height == pytest.approx(0.101 + 0.01 + PALM_DEPTH)  # the can is taller
+    (pipe_xyz, pipe_q), (can_xyz, can_q) = scene.placements(0)
+    assert pipe_xyz == pytest.approx((0.0, 0.0, 0.0))
+    assert can_xyz == pytest.approx((0.15, 0.05, 0.0505))
+    assert 2 * math.atan2(pipe_q[2], pipe_q[3]) == pytest.approx(0.5)
+    assert 2 * math.atan2(can_q[2], can_q[3]) == pytest.approx(1.0)
+
+
+def test_a_seed_turns_and_shifts_the_objects_within_the_noise():
+    scene = scene_for("cracker_box", position_noise=0.01, yaw_noise=0.2)
+    (xyz0, q0), = scene.placements(0)
+    (xyz1, q1), = scene.placements(1)
+    assert q0 == (0.0, 0.0, 0.0, 1.0)
+    yaw = 2 * math.atan2(q1[2], q1[3])
+    assert 0.0 < abs(yaw) <= 0.2 and abs(xyz1[0]) <= 0.01 and xyz1 != xyz0
+    assert scene.placements(1) == scene.placements(1)  # seeded
+
+
+@pytest.mark.parametrize("engine", backends.ENGINES)
+def test_reset_applies_the_scene_file_poses_in_each_engine(engine):
+    scene = load_scene(SCENE)
+    b = backends.create(engine)
+    b.load(scene)
+    for o, (xyz, quat) in zip(scene.objects, scene.placements(0)):
+        got_xyz, got_q = b.object_pose(o.name)
+        assert got_xyz == pytest.approx(xyz, abs=1e-6)
+        assert abs(sum(a * c for a, c in zip(got_q, quat))) == pytest.approx(1.0, abs=1e-6)
+    b.close()
+
+
+def _write(tmp_path, text, name="scene.yaml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("objects: []\ncamera: 1\n", "unknown key(s) camera"),
+    ("objects:\n  - object: soup_can\n    colour: red\n", "objects[0]: unknown key(s) colour"),
+    ("objects:\n  - object: missing.urdf\n", "missing.urdf does not exist"),
+    ("objects:\n  - object: banana\n", "unknown object 'banana'"),
+    ("objects:\n  - object: soup_can\n    position: [0, 0, 1, 2]\n", "position must be [x, y]"),
+    ("objects:\n  - object: soup_can\n    yaw: north\n", "yaw must be a number"),
+    ("objects: {soup_can: 1}\n", "'objects' must be a list"),
+    ("objects: [\n", "not valid YAML"),
+])
+def test_a_bad_scene_file_is_a_clear_error(tmp_path, text, message):
+    with pytest.raises(ValueError) as e:
+        load_scene(_write(tmp_path, text))
+    assert message in str(e.value)
+    assert "scene.yaml" in str(e.value)  # the error names the file
+
+
+def test_a_scene_file_that_does_not_exist_is_a_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        scene_for(str(tmp_path / "nowhere.yaml"))
+
+
+def test_the_comparison_rejects_a_bad_scene_before_running(tmp_path, capsys):
+    from sake_sim.compare.cli import main
+    bad = _write(tmp_path, "objects:\n  - object: soup_can\n    mass: 2\n")
+    with pytest.raises(SystemExit):
+        main(["--scene", bad, "--out", str(tmp_path / "out"), "--quiet"])
+    assert "unknown key(s) mass" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()  # stopped before anything started
