@@ -101,7 +101,8 @@ def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
         d = b.proximity_distances()
         if fires:
             assert d[0] == pytest.approx(gap, abs=0.0015)
-            assert not b.contacts()  # fired before touch
+            # fired before its face touched (the brick may graze the palm beside it)
+            assert not [ct for ct in b.contacts() if ct.link == names.link_of("1", "base")]
         else:
             assert math.isinf(d[0])
         # A selection samples only the sensors asked for; the rest read NaN (not measured).

@@ -46,6 +46,29 @@ def test_pushed_counts_only_the_floor_plane():
     assert M.pushed_mm((0, 0, 0.05), (0.003, 0.004, 0.09)) == pytest.approx(5.0)
 
 
+def test_push_counts_until_both_fingers_press_not_until_first_contact():
+    """Finger 1 touches first and shoves the object 6 mm into finger 2; the grasp
+    holds only when finger 2 presses too: all of that shove is push-away."""
+    track = [((0.000, 0.000, 0.05), set()),            # start of the close
+             ((0.000, 0.001, 0.05), set()),            # pushed 1 mm before any contact
+             ((0.000, 0.001, 0.05), {"1"}),            # first contact: finger 1
+             ((0.000, 0.004, 0.05), {"1"}),            # pushed after first contact
+             ((0.000, 0.007, 0.05), {"1"}),
+             ((0.000, 0.007, 0.05), {"1", "2"}),       # both press: the grasp holds
+             ((0.000, 0.009, 0.07), {"1", "2"})]       # (moves with the grasp: not counted)
+    pushed, at = M.push_until_grasp(track)
+    assert pushed == pytest.approx(7.0)
+    assert at == 5
+    first_contact = next(i for i, (_, f) in enumerate(track) if f)
+    assert M.pushed_mm(track[0][0], track[first_contact][0]) == pytest.approx(1.0)  # the old metric
+
+
+def test_push_of_a_grasp_that_never_holds_runs_to_the_end():
+    track = [((0.0, 0.0, 0.05), set()), ((0.003, 0.004, 0.05), {"2"})]
+    assert M.push_until_grasp(track) == (pytest.approx(5.0), None)
+    assert M.push_until_grasp([]) == (0.0, None)
+
+
 def test_jitter_rms():
     assert M.rms([3.0, -4.0, 0.0, 0.0]) == pytest.approx(2.5)
     assert M.rms([]) == 0.0

@@ -1,4 +1,6 @@
 """Unknown names stop the node at startup with the valid choices (roslaunch, real master)."""
+import os
+import signal
 import subprocess
 
 import pytest
@@ -19,6 +21,7 @@ def launch(*args, timeout=60):
     ("engine:=ode", "valid: bullet, dart"),
     ("object:=banana", "soup_can"),
     ("interface:=ros2", "valid: driver, noetic"),
+    ("model:=wood", "valid: mesh, boxes, raw-mesh"),
 ])
 def test_unknown_names_stop_the_node_with_the_choices(arg, listed):
     proc = launch(arg)
@@ -85,3 +88,46 @@ def test_gui_without_a_display_is_a_clear_error():
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=60)
     assert "gui needs a display" in proc.stdout, proc.stdout[-3000:]
+
+
+def test_a_bad_scene_file_stops_the_node_before_anything_starts(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("objects:\n  - object: soup_can\n    colour: red\n")
+    for arg, says in (("scene:=%s" % bad, "unknown key(s) colour"),
+                      ("scene:=%s" % (tmp_path / "none.yaml"), "none.yaml does not exist")):
+        proc = launch(arg)
+        assert says in proc.stdout, proc.stdout[-3000:]
+        assert "has died" in proc.stdout
+
+
+def test_a_scene_file_and_a_model_through_the_launch_file():
+    """scene:= places the file's objects (poses published), model:= picks the
+    gripper model and its robot_description."""
+    import sys
+    port = free_port()
+    env = ros_env(ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    scene = os.path.join(ROOT, "test", "assets", "scene_two.yaml")
+    sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
+                            "robot_state_publisher:=false", "calibrate_on_start:=false",
+                            "real_time_factor:=0", "model:=boxes", "scene:=" + scene],
+                           env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True, start_new_session=True)
+    code = (
+        "import rospy\n"
+        "from geometry_msgs.msg import PoseStamped\n"
+        "rospy.init_node('c')\n"
+        "for name in ('pipe_90mm', 'can'):\n"
+        "    m = rospy.wait_for_message('/ezgripper/main/objects/' + name, PoseStamped, 60)\n"
+        "    p = m.pose.position\n"
+        "    print('POSE', name, round(p.x, 3) + 0.0, round(p.y, 3) + 0.0, round(p.z, 2) + 0.0, flush=True)\n"
+        "d = rospy.get_param('/robot_description')\n"
+        "print('BOXES', '<box' in d, 'SAKE_Finger_L2_Gen2' in d, flush=True)\n")
+    try:
+        out = subprocess.run([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True, timeout=120).stdout
+        assert "POSE pipe_90mm 0.0 0.0 0.0" in out, out[-2000:]
+        assert "POSE can 0.15 0.05 0.05" in out, out[-2000:]
+        assert "BOXES True False" in out, out  # the boxes model's description: boxes
+    finally:
+        os.killpg(sim.pid, signal.SIGINT)
+        sim.communicate(timeout=60)
