@@ -4,8 +4,8 @@
        over the YCB tomato soup can, paced at real time. -->
   <arg name="engine" default="bullet" doc="physics engine: bullet or dart"/>
   <arg name="object" default="soup_can" doc="soup_can, coffee_can, cracker_box, sugar_box, mustard_bottle, tennis_ball, baseball, foam_brick, wood_block, empty, or a .urdf path"/>
-  <arg name="scene" default="" doc="a scene file (YAML: objects with positions and yaws); replaces object"/>
-  <arg name="model" default="mesh" doc="gripper model: mesh (SAKE's meshes, convex collision pieces), boxes, or raw-mesh (non-convex collision)"/>
+  <arg name="scene" default="" doc="a scene file (YAML: objects with positions and yaws; an absolute path); replaces object"/>
+  <arg name="model" default="boxes" doc="gripper model: boxes (one box per link), mesh (SAKE's meshes, convex collision pieces), or raw-mesh (non-convex collision)"/>
   <arg name="gui" default="false" doc="open pybullet's window (bullet only)"/>
   <arg name="interface" default="driver" doc="driver (interface A, ezgripper_driver, percent) or noetic (interface B, radians)"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
@@ -17,7 +17,7 @@
 
   <param name="/use_sim_time" value="true"/>
   <!-- robot_description: the model's (raw-mesh shows as mesh: same visuals and frames) -->
-  <arg name="_description_suffix" value="$(eval '_boxes' if arg('model') == 'boxes' else '')"/>
+  <arg name="_description_suffix" value="$(eval '_mesh' if arg('model') in ('mesh', 'raw-mesh') else '')"/>
   <param name="robot_description" textfile="$(find sake_sim)/urdf/ezgripper_on_lift$(arg _description_suffix)_description.urdf"/>
 
   <!-- interface A: node "ezgripper", action /ezgripper/<name> -->

@@ -88,8 +88,11 @@ def _face_point(b, sensor, depth):
     return (x + d[0], y + d[1], z + d[2])
 
 
-def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
-    b = backends.create(engine)
+@pytest.mark.parametrize("model", ["boxes", "mesh"])
+def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine, model):
+    """On either model the sensor frame sits on the link's face (the mesh model's
+    on SAKE's real inner face), so the reading is the distance from that face."""
+    b = backends.create(engine, model=model)
     b.load(scene_for("foam_brick"))
     sensor = names.SENSORS[0]  # base link of finger 1; the open finger's face looks down
     half = 0.5 * YCB["foam_brick"].size[2]  # the brick's half height, m

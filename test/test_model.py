@@ -82,7 +82,7 @@ def test_robot_description_is_the_simulated_model_with_an_inertia_free_root():
 
 
 def test_the_mesh_model_shows_sakes_meshes_and_collides_with_the_pieces():
-    root = ET.parse(build_urdf.ON_LIFT_URDF).getroot()
+    root = ET.parse(build_urdf.sim_urdf("mesh")).getroot()
     links = {l.get("name"): l for l in root.findall("link")}
     tip = links[names.link_of("1", "tip")]
     assert tip.find("visual/geometry/mesh").get("filename") == \
@@ -102,7 +102,7 @@ def test_dart_resolves_the_descriptions_package_uris():
     """robot_description names meshes package://sake_sim/...: DART's loader finds
     them through the package directory the backend gives its resource retriever."""
     from sake_sim.backends.dart import parse_urdf
-    g = parse_urdf(build_urdf.DESCRIPTION_URDF)
+    g = parse_urdf(build_urdf.description_urdf("mesh"))
     meshes = 0
     for i in range(g.getNumBodyNodes()):
         bn = g.getBodyNode(i)
@@ -157,7 +157,7 @@ def test_mesh_inertias_come_from_the_meshs_volume_and_sakes_mass(part, link):
     inertia about it, products included, checked against a brute-force sum over a
     voxel grid of the solid."""
     import trimesh
-    com, i = _inertial(build_urdf.GRIPPER_URDF, link)
+    com, i = _inertial(build_urdf.gripper_urdf_path("mesh"), link)
     mesh = trimesh.load(os.path.join(decompose.VISUAL_DIR, geometry.MESH_FILES[part]))
     mass = P.PALM_MASS if part == "palm" else P.FINGER_LINK_MASS
     pitch = 0.0015

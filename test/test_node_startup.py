@@ -21,7 +21,7 @@ def launch(*args, timeout=60):
     ("engine:=ode", "valid: bullet, dart"),
     ("object:=banana", "soup_can"),
     ("interface:=ros2", "valid: driver, noetic"),
-    ("model:=wood", "valid: mesh, boxes, raw-mesh"),
+    ("model:=wood", "valid: boxes, mesh, raw-mesh"),
 ])
 def test_unknown_names_stop_the_node_with_the_choices(arg, listed):
     proc = launch(arg)
@@ -109,7 +109,7 @@ def test_a_scene_file_and_a_model_through_the_launch_file():
     scene = os.path.join(ROOT, "test", "assets", "scene_two.yaml")
     sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
                             "robot_state_publisher:=false", "calibrate_on_start:=false",
-                            "real_time_factor:=0", "model:=boxes", "scene:=" + scene],
+                            "real_time_factor:=0", "model:=mesh", "scene:=" + scene],
                            env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True, start_new_session=True)
     code = (
@@ -127,7 +127,7 @@ def test_a_scene_file_and_a_model_through_the_launch_file():
                              stderr=subprocess.STDOUT, text=True, timeout=120).stdout
         assert "POSE pipe_90mm 0.0 0.0 0.0" in out, out[-2000:]
         assert "POSE can 0.15 0.05 0.05" in out, out[-2000:]
-        assert "BOXES True False" in out, out  # the boxes model's description: boxes
+        assert "BOXES False True" in out, out  # the mesh model's description: SAKE's meshes
     finally:
         os.killpg(sim.pid, signal.SIGINT)
         sim.communicate(timeout=60)

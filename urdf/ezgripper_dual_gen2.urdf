@@ -3,29 +3,15 @@
 <robot name="ezgripper_dual_gen2">
   <material name="sake_grey"><color rgba="0.25 0.25 0.28 1"/></material>
   <link name="left_ezgripper_palm_link">
-    <inertial><origin xyz="0.0400239 0.000238792 -0.00944274" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000218998" ixy="-3.84376e-07" ixz="1.35676e-05" iyy="0.000201143" iyz="1.40526e-06" izz="0.000243959"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/ezgripper_gen2/SAKE_Palm_Dual_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_00.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_01.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_02.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_03.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_04.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_05.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_06.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Palm_Dual_Gen2_07.obj"/></geometry></collision>
+    <inertial><origin xyz="0.04325 0 -0.01275" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000307464" ixy="0" ixz="0" iyy="0.000328056" iyz="0" izz="0.00035352"/></inertial>
+    <visual><origin xyz="0.04325 0 -0.01275" rpy="0 0 0"/><geometry><box size="0.0865 0.0816 0.0751"/></geometry><material name="sake_grey"/></visual>
+    <collision><origin xyz="0.04325 0 -0.01275" rpy="0 0 0"/><geometry><box size="0.0865 0.0816 0.0751"/></geometry></collision>
     <contact><lateral_friction value="1"/></contact>
   </link>
   <link name="left_ezgripper_finger_L1_1">
-    <inertial><origin xyz="0.0228217 -1.30522e-07 -0.00176851" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.01215e-06" ixy="2.08497e-12" ixz="1.04872e-07" iyy="7.57361e-06" iyz="3.18889e-11" izz="7.96089e-06"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/ezgripper_gen2/SAKE_Finger_L1_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_00.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_01.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_02.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_03.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_04.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_05.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_06.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_07.obj"/></geometry></collision>
+    <inertial><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.92969e-06" ixy="0" ixz="0" iyy="1.13214e-05" iyz="0" izz="1.21418e-05"/></inertial>
+    <visual><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><geometry><box size="0.0702 0.03 0.0225"/></geometry><material name="sake_grey"/></visual>
+    <collision><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><geometry><box size="0.0702 0.03 0.0225"/></geometry></collision>
     <contact><lateral_friction value="1"/></contact>
   </link>
   <joint name="left_ezgripper_knuckle_palm_L1_1" type="revolute">
@@ -40,19 +26,12 @@
   </link>
   <joint name="left_ezgripper_prox_L1_1_joint" type="fixed">
     <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_prox_L1_1"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
+    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_1">
-    <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_00.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_01.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_02.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_03.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_04.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_05.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_06.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_07.obj"/></geometry></collision>
+    <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
+    <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
+    <collision><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry></collision>
     <contact><lateral_friction value="1"/></contact>
   </link>
   <joint name="left_ezgripper_knuckle_L1_L2_1" type="revolute">
@@ -67,19 +46,12 @@
   </link>
   <joint name="left_ezgripper_prox_L2_1_joint" type="fixed">
     <parent link="left_ezgripper_finger_L2_1"/><child link="left_ezgripper_prox_L2_1"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
+    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
-    <inertial><origin xyz="0.0228217 -1.30522e-07 -0.00176851" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.01215e-06" ixy="2.08497e-12" ixz="1.04872e-07" iyy="7.57361e-06" iyz="3.18889e-11" izz="7.96089e-06"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/ezgripper_gen2/SAKE_Finger_L1_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_00.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_01.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_02.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_03.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_04.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_05.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_06.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L1_Gen2_07.obj"/></geometry></collision>
+    <inertial><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.92969e-06" ixy="0" ixz="0" iyy="1.13214e-05" iyz="0" izz="1.21418e-05"/></inertial>
+    <visual><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><geometry><box size="0.0702 0.03 0.0225"/></geometry><material name="sake_grey"/></visual>
+    <collision><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><geometry><box size="0.0702 0.03 0.0225"/></geometry></collision>
     <contact><lateral_friction value="1"/></contact>
   </link>
   <joint name="left_ezgripper_knuckle_palm_L1_2" type="revolute">
@@ -94,19 +66,12 @@
   </link>
   <joint name="left_ezgripper_prox_L1_2_joint" type="fixed">
     <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_prox_L1_2"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
+    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_2">
-    <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_00.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_01.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_02.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_03.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_04.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_05.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_06.obj"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="package://sake_sim/urdf/meshes/collision/SAKE_Finger_L2_Gen2_07.obj"/></geometry></collision>
+    <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
+    <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
+    <collision><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry></collision>
     <contact><lateral_friction value="1"/></contact>
   </link>
   <joint name="left_ezgripper_knuckle_L1_L2_2" type="revolute">
@@ -121,6 +86,6 @@
   </link>
   <joint name="left_ezgripper_prox_L2_2_joint" type="fixed">
     <parent link="left_ezgripper_finger_L2_2"/><child link="left_ezgripper_prox_L2_2"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
+    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
 </robot>

@@ -9,14 +9,16 @@ from sake_sim import backends
 from sake_sim.compare.trial import run_trial
 from sake_sim.gripper.controller import ACTUATIONS
 from sake_sim.gripper.servo import FORMS
+from sake_sim.model.geometry import DEFAULT_MODEL, MODELS
 from sake_sim.scenes.objects import object_names
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--engine", default="bullet", choices=backends.ENGINES)
-    ap.add_argument("--object", default="soup_can", help="one of %s, or a .urdf path"
-                    % ", ".join(object_names()))
+    ap.add_argument("--object", default="soup_can", help="one of %s, a .urdf path, or a "
+                    "scene file (.yaml: grasps its first object)" % ", ".join(object_names()))
+    ap.add_argument("--model", default=DEFAULT_MODEL, choices=MODELS, help="gripper model")
     ap.add_argument("--seed", type=int, default=0, help="object placement offset seed")
     ap.add_argument("--actuation", default="algorithm1", choices=ACTUATIONS)
     ap.add_argument("--servo-form", default="standard", choices=FORMS)
@@ -24,23 +26,25 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         m, rec = run_trial(args.object, args.engine, seed=args.seed, actuation=args.actuation,
-                           servo_form=args.servo_form, effort=args.effort, record=True)
+                           servo_form=args.servo_form, effort=args.effort, record=True,
+                           model=args.model)
     except ValueError as e:
         ap.error(str(e))
     phases = []
     for row in rec.rows:
         if row["stage"] == "close" and (not phases or phases[-1] != row["phase"]):
             phases.append(row["phase"])
-    print("sake_sim: %s on %s, seed %d (%s, servo law %s)" % (
-        args.object, args.engine, args.seed, args.actuation, args.servo_form))
+    print("sake_sim: %s on %s, seed %d (%s model, %s, servo law %s)" % (
+        args.object, args.engine, args.seed, args.model, args.actuation, args.servo_form))
     print("  closing phases (finger 1, finger 2): " + " -> ".join(
         "/".join(p) for p in phases))
     print("  closed in %.2f s, closure %.2f rad, %s" % (
         m["closing_time"], m["final_closure"],
         "stopped on the object" if m["close_stalled"] else "fully closed"))
     if "held" in m:
-        print("  pushed until grasped %.2f mm; lifted %.1f mm; slip %.2f mm; held: %s; "
-              "released: %s" % (m["pushed_mm"], m["lifted_mm"], m["slip_mm"],
+        print("  pushed until grasped %.2f mm; lifted %.1f mm; creep over the hold %.2f mm; "
+              "slip %.2f mm; held: %s; released: %s" % (m["pushed_mm"], m["lifted_mm"],
+                                                       m["creep_mm"], m["slip_mm"],
                                 "yes" if m["held"] else "NO",
                                 "yes" if m["released"] else "NO"))
         print("  object turned %.1f deg in the grasp; largest penetration %.2f mm; finger "

@@ -18,10 +18,12 @@ VARIANTS = {
     # the paper's underactuation against a plain position-controlled coupled gripper
     "bullet-coupled": dict(engine="bullet", actuation="coupled"),
     "dart-coupled": dict(engine="dart", actuation="coupled"),
-    # gripper models (model.geometry.MODELS): the default is SAKE's meshes with convex
-    # collision pieces; one box per link; the raw non-convex meshes as collision
+    # gripper models (model.geometry.MODELS): one box per link (the default); SAKE's
+    # meshes with convex collision pieces (DART: ODE's detector); the raw meshes
     "bullet-boxes": dict(engine="bullet", model="boxes"),
     "dart-boxes": dict(engine="dart", model="boxes"),
+    "bullet-mesh": dict(engine="bullet", model="mesh"),
+    "dart-mesh": dict(engine="dart", model="mesh"),
     "bullet-raw-mesh": dict(engine="bullet", model="raw-mesh"),
     "dart-raw-mesh": dict(engine="dart", model="raw-mesh"),
 }

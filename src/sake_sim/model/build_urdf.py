@@ -25,7 +25,8 @@ URDF_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "
 #: package path and DART through its package resource retriever.
 PACKAGE = "sake_sim"
 PACKAGE_URI = "package://%s/urdf/" % PACKAGE
-_SUFFIX = {"mesh": "", "boxes": "_boxes", "raw-mesh": "_raw_mesh"}
+#: File name suffix per model: none for the default model.
+_SUFFIX = {m: "" if m == DEFAULT_MODEL else "_" + m.replace("-", "_") for m in MODELS}
 
 
 def _path(stem, model, tail=""):

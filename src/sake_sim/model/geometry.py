@@ -16,8 +16,14 @@ from sake_sim.gripper import params as P
 from sake_sim.model import decompose
 
 #: Gripper models by name; each resolves to its URDF in build_urdf.sim_urdf.
-MODELS = ("mesh", "boxes", "raw-mesh")
-DEFAULT_MODEL = "mesh"
+MODELS = ("boxes", "mesh", "raw-mesh")
+#: CHOSEN by measurement (issue 11: the mesh model was to become the default if it
+#: grasped at least as well as boxes on both engines): at the default grasp height
+#: (palm 5 mm above the top; 5 objects x 5 seeds) the mesh model held 12/25 on
+#: Bullet against the boxes' 19/25 (17/25 against 13/25 on DART): its tips, whose
+#: inner faces slope away, curl past the rim of the wide coffee can without
+#: touching it. See urdf/README.md.
+DEFAULT_MODEL = "boxes"
 
 _EXTENTS = {"palm": P.PALM_EXTENT, "base": P.BASE_LINK_EXTENT, "tip": P.TIP_LINK_EXTENT}
 _MASSES = {"palm": P.PALM_MASS, "base": P.FINGER_LINK_MASS, "tip": P.FINGER_LINK_MASS}
