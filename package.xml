@@ -24,7 +24,8 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <!-- pybullet and dartpy come from PyPI (pinned in requirements.txt, see README). -->
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- pybullet, dartpy and trimesh (CoACD to regenerate the collision pieces) come from PyPI (pinned in requirements.txt, see README). -->
 
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -68,7 +68,7 @@ def _geometries(part, model, ros):
     """(visual, [collisions]) geometry XML of a link for a model ('palm', 'base', 'tip');
     ``ros``: meshes as package:// resources, else relative to the URDF."""
     if model == "boxes":
-        size, centre = box_of(geometry._EXTENTS[part])
+        size, centre = box_of(geometry.EXTENTS[part])
         box = '<origin xyz="%s" rpy="0 0 0"/><geometry><box size="%s"/></geometry>' % (
             _v(centre), _v(size))
         return box, [box]

@@ -25,7 +25,7 @@ MODELS = ("boxes", "mesh", "raw-mesh")
 #: touching it. See urdf/README.md.
 DEFAULT_MODEL = "boxes"
 
-_EXTENTS = {"palm": P.PALM_EXTENT, "base": P.BASE_LINK_EXTENT, "tip": P.TIP_LINK_EXTENT}
+EXTENTS = {"palm": P.PALM_EXTENT, "base": P.BASE_LINK_EXTENT, "tip": P.TIP_LINK_EXTENT}
 _MASSES = {"palm": P.PALM_MASS, "base": P.FINGER_LINK_MASS, "tip": P.FINGER_LINK_MASS}
 MESH_FILES = {"palm": decompose.PALM_MESH, "base": decompose.BASE_MESH,
               "tip": decompose.TIP_MESH}
@@ -65,7 +65,7 @@ def inertial(part, shape):
     """
     mass = _MASSES[part]
     if shape == "boxes":
-        (x, y, z), centre = box_of(_EXTENTS[part])
+        (x, y, z), centre = box_of(EXTENTS[part])
         return centre, np.diag([mass * (y * y + z * z) / 12.0, mass * (x * x + z * z) / 12.0,
                                 mass * (x * x + y * y) / 12.0])
     m = _mesh(part)
@@ -124,7 +124,7 @@ def sensor_face(segment, shape):
     solid across its width at that place; a line fitted through the feet gives
     the face's direction (the tip link's face slopes ~20 deg up toward its end).
     """
-    (x0, x1), _, (z0, _) = _EXTENTS[segment]
+    (x0, x1), _, (z0, _) = EXTENTS[segment]
     xs = [x0 + f * (x1 - x0) for f in P.PROXIMITY_RAY_FRACTIONS]
     if shape == "boxes":
         xc = 0.5 * (x0 + x1)
