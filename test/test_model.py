@@ -239,3 +239,20 @@ def test_motor_model_and_gains_hold_on_the_fingers_smallest_inertia():
     assert P.SERVO_KD < b_motor
     stiffest = max(P.BASE_SPRING_RATE, P.TIP_SPRING_RATE)
     assert math.sqrt(stiffest * worst) * T < 0.5  # spring torque held for a period
+
+
+def test_the_descriptions_package_uris_resolve_as_rviz_resolves_them():
+    """rviz (resource_retriever) maps package://<pkg>/ to rospack's path of <pkg>."""
+    import rospkg
+    from rosenv import ROOT, ros_env
+    env = ros_env()
+    pack = rospkg.RosPack(rospkg.get_ros_paths(env))
+    base = pack.get_path(build_urdf.PACKAGE)
+    assert os.path.samefile(base, ROOT)
+    uris = _mesh_files(ET.parse(build_urdf.description_urdf("mesh")).getroot())
+    pieces = len(decompose.pieces(decompose.PALM_MESH)) + 2 * (
+        len(decompose.pieces(decompose.BASE_MESH)) + len(decompose.pieces(decompose.TIP_MESH)))
+    assert len(uris) == 5 + pieces  # five visuals, every collision piece
+    for uri in uris:
+        assert uri.startswith("package://%s/" % build_urdf.PACKAGE)
+        assert os.path.isfile(os.path.join(base, uri[len("package://%s/" % build_urdf.PACKAGE):]))

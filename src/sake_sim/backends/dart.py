@@ -34,10 +34,10 @@ COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: The collision detector per gripper shape. CHOSEN by measurement (urdf/README.md):
 #: boxes: Bullet's (penetration < 0.9 mm, the fastest). Meshes: ODE's. DART hands
 #: every MeshShape, convex piece or not, to Bullet's detector as a concave triangle
-#: soup (btGImpactMeshShape): ~2.5-6 ms a step with the gripper's 24 pieces and
-#: 6-13 mm of penetration in a close on the soup can (also when each piece was
-#: rebuilt as a MultiSphereConvexHullShape); ODE's trimesh colliders take the
-#: same pieces at ~40-90 us a step.
+#: soup (btGImpactMeshShape): a soup-can trial ran at 0.36x real time (~3 ms a
+#: step with the gripper's 40 pieces); rebuilt as MultiSphereConvexHullShapes
+#: the pieces were as slow and sank 6-13 mm into the can. ODE's trimesh
+#: colliders take the same pieces at ~85 us a step (urdf/README.md).
 DEFAULT_DETECTOR = {"boxes": "bullet", "mesh": "ode"}
 #: A joint closer than this to a stop counts as sitting on it, rad (solver slop).
 _ON_STOP = 1e-6
