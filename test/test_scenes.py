@@ -7,7 +7,9 @@ import pytest
 from sake_sim import backends
 from sake_sim.gripper import params as P
 from sake_sim.model import names
-from sake_sim.scenes.objects import PALM_DEPTH, load_scene, scene_for, urdf_extent
+from sake_sim.scenes.extent import urdf_extent
+from sake_sim.scenes.objects import PALM_DEPTH, scene_for
+from sake_sim.scenes.scene_file import load_scene
 
 ASSETS = os.path.join(os.path.dirname(__file__), "assets")
 PIPE = os.path.join(ASSETS, "pipe_90mm.urdf")

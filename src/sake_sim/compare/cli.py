@@ -20,7 +20,8 @@ from sake_sim.compare import report
 from sake_sim.compare.trial import run_trial
 from sake_sim.compare.variants import DEFAULT_OBJECTS, DEFAULT_VARIANTS, VARIANTS, resolve
 from sake_sim.gripper.params import PALM_CLEARANCE
-from sake_sim.scenes.objects import load_scene, object_names
+from sake_sim.scenes.objects import object_names
+from sake_sim.scenes.scene_file import load_scene
 
 
 def _one(task):

@@ -4,17 +4,14 @@ YCB sizes and masses from Calli et al. 2015 (via HW). Every object stands on
 the floor by its own collision extent (a URDF's parsed from its collision
 geometry), at its scene position and yaw (default: centred under the gripper);
 a seed adds a small random offset and turn. A scene file (YAML) lists several
-objects with their poses (:func:`load_scene`).
+objects with their poses (:mod:`sake_sim.scenes.scene_file`).
 """
-import functools
 import math
 import os
 import random
-import xml.etree.ElementTree as ET
-
-import numpy as np
 
 from sake_sim.gripper import params as P
+from sake_sim.scenes.extent import urdf_extent
 
 #: Palm depth along its approach axis (palm x extent), m. HW.
 PALM_DEPTH = P.PALM_EXTENT[0][1]
@@ -130,7 +127,7 @@ def object_names():
     return sorted(YCB)
 
 
-def _check_clearance(palm_clearance):
+def check_clearance(palm_clearance):
     if not (0.0 <= palm_clearance < 0.5):
         raise ValueError("palm clearance must be in [0, 0.5) m, got %r" % (palm_clearance,))
 
@@ -153,173 +150,12 @@ def object_spec(name, base_dir=None):
 def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE, yaw_noise=0.0):
     """The scene named on the command line: a YCB object, ``empty``, a URDF path, or a
     scene file (``.yaml``/``.yml``, see load_scene)."""
-    _check_clearance(palm_clearance)
+    check_clearance(palm_clearance)
     if name in (None, "", "empty", "none"):
         return Scene([], position_noise)
     if isinstance(name, str) and name.endswith((".yaml", ".yml")):
+        from sake_sim.scenes.scene_file import load_scene
         return load_scene(name, position_noise, palm_clearance, yaw_noise)
     return Scene([object_spec(name)], position_noise, palm_clearance=palm_clearance,
                  yaw_noise=yaw_noise)
 
-
-# --- scene files -------------------------------------------------------------
-_SCENE_KEYS = {"objects", "palm_clearance"}
-_OBJECT_KEYS = {"object", "name", "position", "yaw"}
-
-
-def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
-    """A Scene from a YAML file; every mistake is a ValueError naming it.
-
-    Format (lengths in m, angles in rad; URDF paths relative to the file)::
-
-        palm_clearance: 0.005          # optional, else the caller's / params' default
-        objects:
-          - object: soup_can           # a YCB name or a .urdf path
-            position: [0.0, 0.0]       # x y of the object's centre on the floor (optional)
-            yaw: 0.3                   # turn about z (optional)
-            name: can                  # optional; names must be unique
-    """
-    import yaml
-    if not os.path.isfile(path):
-        raise ValueError("scene file %s does not exist" % path)
-    with open(path) as f:
-        try:
-            doc = yaml.safe_load(f)
-        except yaml.YAMLError as e:
-            raise ValueError("scene file %s is not valid YAML: %s" % (path, e)) from None
-
-    def fail(text):
-        raise ValueError("scene file %s: %s" % (path, text))
-    if not isinstance(doc, dict):
-        fail("expected a mapping with an 'objects' list")
-    unknown = sorted(set(doc) - _SCENE_KEYS)
-    if unknown:
-        fail("unknown key(s) %s; valid: %s" % (", ".join(map(str, unknown)),
-                                               ", ".join(sorted(_SCENE_KEYS))))
-    entries = doc.get("objects")
-    if not isinstance(entries, list):
-        fail("'objects' must be a list")
-    clearance = doc.get("palm_clearance", P.PALM_CLEARANCE if palm_clearance is None
-                        else palm_clearance)
-    if not isinstance(clearance, (int, float)) or isinstance(clearance, bool):
-        fail("palm_clearance must be a number (m)")
-    _check_clearance(float(clearance))
-    base = os.path.dirname(os.path.abspath(path))
-    specs, poses = [], []
-    for i, e in enumerate(entries):
-        where = "objects[%d]" % i
-        if not isinstance(e, dict) or "object" not in e:
-            fail("%s must be a mapping with an 'object' key" % where)
-        unknown = sorted(set(e) - _OBJECT_KEYS)
-        if unknown:
-            fail("%s: unknown key(s) %s; valid: %s" % (where, ", ".join(map(str, unknown)),
-                                                        ", ".join(sorted(_OBJECT_KEYS))))
-        try:
-            spec = object_spec(e["object"], base)
-        except ValueError as err:
-            fail("%s: %s" % (where, err))
-        pos = e.get("position", [0.0, 0.0])
-        if (not isinstance(pos, list) or len(pos) != 2
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                           and math.isfinite(v) for v in pos)):
-            fail("%s: position must be [x, y] in m" % where)
-        yaw = e.get("yaw", 0.0)
-        if not isinstance(yaw, (int, float)) or isinstance(yaw, bool) or not math.isfinite(yaw):
-            fail("%s: yaw must be a number (rad)" % where)
-        name = str(e.get("name", spec.name))
-        if name in [s.name for s in specs]:
-            if "name" in e:
-                fail("%s: name %r is used twice" % (where, name))
-            name = "%s_%d" % (spec.name, i)
-        specs.append(spec.renamed(name))
-        poses.append((float(pos[0]), float(pos[1]), float(yaw)))
-    return Scene(specs, position_noise, palm_clearance=float(clearance), poses=poses,
-                 yaw_noise=yaw_noise)
-
-
-# --- URDF objects' extent ------------------------------------------------------
-def _rpy_matrix(r, p, y):
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def _origin(element):
-    T = np.eye(4)
-    o = element.find("origin") if element is not None else None
-    if o is not None:
-        T[:3, :3] = _rpy_matrix(*[float(v) for v in o.get("rpy", "0 0 0").split()])
-        T[:3, 3] = [float(v) for v in o.get("xyz", "0 0 0").split()]
-    return T
-
-
-def _geometry_points(geom, base_dir, path):
-    """Points whose hull is the geometry (local frame), for its extent."""
-    box, cyl, sph, mesh = (geom.find(k) for k in ("box", "cylinder", "sphere", "mesh"))
-    if box is not None:
-        h = 0.5 * np.array([float(v) for v in box.get("size").split()])
-        return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
-    if cyl is not None:
-        r, h = float(cyl.get("radius")), float(cyl.get("length"))
-        a = np.linspace(0.0, 2 * math.pi, 73)
-        rim = np.stack([r * np.cos(a), r * np.sin(a)], 1)
-        return np.vstack([np.hstack([rim, np.full((len(a), 1), z)]) for z in (-0.5 * h, 0.5 * h)])
-    if sph is not None:
-        r = float(sph.get("radius"))
-        return np.array([[sx, sy, sz] for sx in (-r, r) for sy in (-r, r) for sz in (-r, r)])
-    if mesh is not None:
-        import trimesh
-        name = mesh.get("filename", "")
-        if name.startswith("file://"):
-            name = name[len("file://"):]
-        if name.startswith("package://"):
-            raise ValueError("%s: package:// meshes are not supported in object files; use a "
-                             "path relative to the URDF" % path)
-        file = name if os.path.isabs(name) else os.path.join(base_dir, name)
-        if not os.path.isfile(file):
-            raise ValueError("%s: collision mesh %s does not exist" % (path, file))
-        scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
-        loaded = trimesh.load(file, force="mesh")
-        return np.asarray(loaded.vertices) * scale
-    raise ValueError("%s: a collision without box, cylinder, sphere or mesh" % path)
-
-
-@functools.lru_cache(maxsize=None)
-def urdf_extent(path):
-    """Axis-aligned extent of a URDF object's collision geometry in its root link's
-    frame, ((xmin, xmax), (ymin, ymax), (zmin, zmax)), m: every link reached from the
-    root by fixed joints (movable ones at their zero). Engine-free: parsed here."""
-    try:
-        root = ET.parse(path).getroot()
-    except (ET.ParseError, OSError) as e:
-        raise ValueError("cannot read URDF %s: %s" % (path, e)) from None
-    links = {l.get("name"): l for l in root.findall("link")}
-    children = {}
-    for j in root.findall("joint"):
-        parent, child = j.find("parent"), j.find("child")
-        if parent is not None and child is not None:
-            children.setdefault(parent.get("link"), []).append((child.get("link"), _origin(j)))
-    child_names = {c for cs in children.values() for c, _ in cs}
-    roots = [n for n in links if n not in child_names]
-    if len(roots) != 1:
-        raise ValueError("URDF %s: expected one root link, found %d" % (path, len(roots)))
-    base_dir = os.path.dirname(os.path.abspath(path))
-    points = []
-    stack = [(roots[0], np.eye(4))]
-    while stack:
-        name, T = stack.pop()
-        for col in links[name].findall("collision") if name in links else ():
-            geom = col.find("geometry")
-            if geom is None:
-                continue
-            local = _geometry_points(geom, base_dir, path)
-            M = T @ _origin(col)
-            points.append(local @ M[:3, :3].T + M[:3, 3])
-        stack.extend((c, T @ o) for c, o in children.get(name, ()))
-    if not points:
-        raise ValueError("URDF %s has no collision geometry" % path)
-    pts = np.vstack(points)
-    lo, hi = pts.min(0), pts.max(0)
-    return tuple((float(a), float(b)) for a, b in zip(lo, hi))
