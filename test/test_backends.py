@@ -49,6 +49,21 @@ def test_position_goal_reaches_its_target_within_limits(engine):
         assert P.JOINT_LOWER - 0.01 <= q <= P.JOINT_UPPER + 0.01
 
 
+def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
+    """The box fingers' straight tips met early, and goals below ~55 % stalled in
+    free air on Bullet; SAKE's curved fingers reach 50 % within the driver's
+    tolerance on both engines (issue 11)."""
+    b = backends.create(engine, model="mesh")
+    b.load(scene_for("empty"))
+    c = GripperController(b)
+    command(c, 0.0, 100.0, 3.0)  # a hard close first, then open, as a user would
+    command(c, 100.0, 100.0, 1.5)
+    r = command(c, 50.0, 100.0, 3.0)
+    assert r is not None and r.reached_goal
+    assert c.tendon == pytest.approx(C.percent_to_closure(50.0), abs=P.REACHED_TOLERANCE)
+    b.close()
+
+
 def test_springs_open_a_released_gripper(engine):
     b, c = make(engine)
     command(c, 0.0, 100.0, 2.0)
