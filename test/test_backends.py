@@ -49,6 +49,21 @@ def test_position_goal_reaches_its_target_within_limits(engine):
         assert P.JOINT_LOWER - 0.01 <= q <= P.JOINT_UPPER + 0.01
 
 
+def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
+    """The box fingers' straight tips met early, and goals below ~55 % stalled in
+    free air on Bullet; SAKE's curved fingers reach 50 % within the driver's
+    tolerance on both engines (issue 11)."""
+    b = backends.create(engine, model="mesh")
+    b.load(scene_for("empty"))
+    c = GripperController(b)
+    command(c, 0.0, 100.0, 3.0)  # a hard close first, then open, as a user would
+    command(c, 100.0, 100.0, 1.5)
+    r = command(c, 50.0, 100.0, 3.0)
+    assert r is not None and r.reached_goal
+    assert c.tendon == pytest.approx(C.percent_to_closure(50.0), abs=P.REACHED_TOLERANCE)
+    b.close()
+
+
 def test_springs_open_a_released_gripper(engine):
     b, c = make(engine)
     command(c, 0.0, 100.0, 2.0)
@@ -88,8 +103,11 @@ def _face_point(b, sensor, depth):
     return (x + d[0], y + d[1], z + d[2])
 
 
-def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
-    b = backends.create(engine)
+@pytest.mark.parametrize("model", ["boxes", "mesh"])
+def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine, model):
+    """On either model the sensor frame sits on the link's face (the mesh model's
+    on SAKE's real inner face), so the reading is the distance from that face."""
+    b = backends.create(engine, model=model)
     b.load(scene_for("foam_brick"))
     sensor = names.SENSORS[0]  # base link of finger 1; the open finger's face looks down
     half = 0.5 * YCB["foam_brick"].size[2]  # the brick's half height, m
@@ -101,7 +119,8 @@ def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine):
         d = b.proximity_distances()
         if fires:
             assert d[0] == pytest.approx(gap, abs=0.0015)
-            assert not b.contacts()  # fired before touch
+            # fired before its face touched (the brick may graze the palm beside it)
+            assert not [ct for ct in b.contacts() if ct.link == names.link_of("1", "base")]
         else:
             assert math.isinf(d[0])
         # A selection samples only the sensors asked for; the rest read NaN (not measured).

@@ -57,7 +57,7 @@ SPRING_REST_ANGLE = 0.0
 SPRING_PRELOAD = 0.04
 #: Viscous damping of the joints themselves, N m s/rad. SAKE's MuJoCo uses 0.05
 #: (HW). CHOSEN 0: while the servo is powered its motor holds the joint's speed
-#: (its back-EMF, JOINT_MOTOR_DAMPING ~0.44, makes it a velocity source; see
+#: (its back-EMF, SERVO_MOTOR_DAMPING ~0.9 at the shaft, makes it a velocity source; see
 #: servo.py), which dwarfs any bearing damping, and a released finger is slowed
 #: by back-driving the servo's gears (SERVO_BACKDRIVE_FRICTION). (Bullet could
 #: only add a damping torque held over a control period, which is unstable on

@@ -1,11 +1,17 @@
 """Graspable objects and scenes, engine-free descriptions.
 
 YCB sizes and masses from Calli et al. 2015 (via HW). Every object stands on
-the floor centred under the gripper; a seed adds a small random offset.
+the floor by its own collision extent (a URDF's parsed from its collision
+geometry), at its scene position and yaw (default: centred under the gripper);
+a seed adds a small random offset and turn. A scene file (YAML) lists several
+objects with their poses (:mod:`sake_sim.scenes.scene_file`).
 """
+import math
+import os
 import random
 
 from sake_sim.gripper import params as P
+from sake_sim.scenes.extent import urdf_extent
 
 #: Palm depth along its approach axis (palm x extent), m. HW.
 PALM_DEPTH = P.PALM_EXTENT[0][1]
@@ -28,15 +34,29 @@ class ObjectSpec:
         self.urdf, self.rgba = urdf, rgba
         self.fixed = fixed  # welded where it is placed (a test fixture: it cannot be pushed)
 
+    def renamed(self, name):
+        return ObjectSpec(name, self.shape, self.size, self.mass, self.urdf, self.rgba)
+
+    @property
+    def extent(self):
+        """Collision extent in the object's own frame, ((xmin, xmax), (ymin, ymax),
+        (zmin, zmax)), m (a URDF's: its root link's frame, all fixed links)."""
+        if self.shape == "urdf":
+            return urdf_extent(self.urdf)
+        if self.shape == "box":
+            half = [0.5 * s for s in self.size]
+        elif self.shape == "cylinder":
+            half = [0.5 * self.size[0], 0.5 * self.size[0], 0.5 * self.size[1]]
+        elif self.shape == "sphere":
+            half = [0.5 * self.size[0]] * 3
+        else:
+            raise ValueError("unknown shape %r" % self.shape)
+        return tuple((-h, h) for h in half)
+
     @property
     def height(self):
-        if self.shape == "box":
-            return self.size[2]
-        if self.shape == "cylinder":
-            return self.size[1]
-        if self.shape == "sphere":
-            return self.size[0]
-        return 0.06  # URDF objects: assume a small object (pybullet_data's are ~5 cm)
+        (_, _), (_, _), (z0, z1) = self.extent
+        return z1 - z0
 
 
 _MM = 0.001
@@ -55,29 +75,53 @@ YCB = {
 }
 
 
+def yaw_quaternion(yaw):
+    """(x, y, z, w) of a turn by ``yaw`` rad about world z."""
+    return (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
+
+
 class Scene:
-    """A floor, objects, and where the gripper hangs."""
+    """A floor, objects at their poses, and where the gripper hangs.
+
+    ``poses``: per object its nominal (x, y, yaw), m and rad: where the centre of
+    its collision extent stands on the floor and its turn about z (default: all
+    centred under the gripper, yaw 0). ``position_noise`` (m) and ``yaw_noise``
+    (rad) bound a seed's uniform random offsets (seed 0: none).
+    """
 
     def __init__(self, objects=(), position_noise=0.0, mount_height=None,
-                 palm_clearance=P.PALM_CLEARANCE):
+                 palm_clearance=P.PALM_CLEARANCE, poses=None, yaw_noise=0.0):
         self.objects = list(objects)
         self.position_noise = position_noise  # m, max |offset| in x and y per seed
+        self.yaw_noise = yaw_noise  # rad, max |turn| per seed
+        self.poses = [tuple(p) for p in poses] if poses is not None else [(0.0, 0.0, 0.0)] * len(
+            self.objects)
+        if len(self.poses) != len(self.objects):
+            raise ValueError("one pose per object: %d poses for %d objects"
+                             % (len(self.poses), len(self.objects)))
         # With nothing to grasp, hang high enough that the closed fingers clear the floor.
         tallest = max([o.height for o in self.objects] or [FINGER_REACH])
+        self.palm_clearance = palm_clearance
         #: World z of the lift's zero: the palm face palm_clearance above the tallest object.
         self.mount_height = (mount_height if mount_height is not None
                              else tallest + palm_clearance + PALM_DEPTH)
 
     def placements(self, seed):
-        """World (x, y, z) of each object's centre for a seed (seed 0 = no offset)."""
+        """World pose ((x, y, z), (qx, qy, qz, qw)) of each object's own frame for a seed
+        (seed 0 = no offset): its collision extent's bottom on the floor, the extent's
+        centre at the pose's x-y, turned by the pose's yaw."""
         rng = random.Random(seed)
         out = []
-        for o in self.objects:
-            dx = dy = 0.0
+        for o, (x, y, yaw) in zip(self.objects, self.poses):
             if seed and self.position_noise:
-                dx = rng.uniform(-self.position_noise, self.position_noise)
-                dy = rng.uniform(-self.position_noise, self.position_noise)
-            out.append((dx, dy, 0.5 * o.height))
+                x += rng.uniform(-self.position_noise, self.position_noise)
+                y += rng.uniform(-self.position_noise, self.position_noise)
+            if seed and self.yaw_noise:
+                yaw += rng.uniform(-self.yaw_noise, self.yaw_noise)
+            (x0, x1), (y0, y1), (z0, _) = o.extent
+            cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)  # the extent's centre, object frame
+            c, s = math.cos(yaw), math.sin(yaw)
+            out.append(((x - (c * cx - s * cy), y - (s * cx + c * cy), -z0), yaw_quaternion(yaw)))
         return out
 
 
@@ -85,16 +129,35 @@ def object_names():
     return sorted(YCB)
 
 
-def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE):
-    """The scene named on the command line: a YCB object, ``empty``, or a URDF path."""
+def check_clearance(palm_clearance):
     if not (0.0 <= palm_clearance < 0.5):
         raise ValueError("palm clearance must be in [0, 0.5) m, got %r" % (palm_clearance,))
-    if name in (None, "", "empty", "none"):
-        return Scene([], position_noise)
+
+
+def object_spec(name, base_dir=None):
+    """A YCB object by name, or a URDF object by path (checked: it exists and parses)."""
     if name in YCB:
-        return Scene([YCB[name]], position_noise, palm_clearance=palm_clearance)
-    if name.endswith(".urdf"):
-        return Scene([ObjectSpec(name.rsplit("/", 1)[-1][:-5], "urdf", urdf=name)], position_noise,
-                     palm_clearance=palm_clearance)
+        return YCB[name]
+    if isinstance(name, str) and name.endswith(".urdf"):
+        path = name if base_dir is None else os.path.join(base_dir, name)
+        if not os.path.isfile(path):
+            raise ValueError("object file %s does not exist" % path)
+        spec = ObjectSpec(os.path.basename(path)[:-5], "urdf", urdf=os.path.abspath(path))
+        spec.extent  # noqa: B018 -- parse now: a broken file is an error before anything starts
+        return spec
     raise ValueError("unknown object %r; choose one of: %s, empty, or a path to a .urdf"
                      % (name, ", ".join(object_names())))
+
+
+def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE, yaw_noise=0.0):
+    """The scene named on the command line: a YCB object, ``empty``, a URDF path, or a
+    scene file (``.yaml``/``.yml``, see load_scene)."""
+    check_clearance(palm_clearance)
+    if name in (None, "", "empty", "none"):
+        return Scene([], position_noise)
+    if isinstance(name, str) and name.endswith((".yaml", ".yml")):
+        from sake_sim.scenes.scene_file import load_scene
+        return load_scene(name, position_noise, palm_clearance, yaw_noise)
+    return Scene([object_spec(name)], position_noise, palm_clearance=palm_clearance,
+                 yaw_noise=yaw_noise)
+
