@@ -19,8 +19,8 @@ from sake_sim.model import decompose
 MODELS = ("boxes", "mesh", "raw-mesh")
 #: CHOSEN by measurement (issue 11: the mesh model was to become the default if it
 #: grasped at least as well as boxes on both engines): at the default grasp height
-#: (palm 5 mm above the top; 5 objects x 5 seeds) the mesh model held 12/25 on
-#: Bullet against the boxes' 19/25 (17/25 against 13/25 on DART): its tips, whose
+#: (palm 5 mm above the top; 5 objects x 10 seeds) the mesh model held 23/50 on
+#: Bullet against the boxes' 38/50 (39/50 against 36/50 on DART): its tips, whose
 #: inner faces slope away, curl past the rim of the wide coffee can without
 #: touching it. See urdf/README.md.
 DEFAULT_MODEL = "boxes"
