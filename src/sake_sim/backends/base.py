@@ -12,6 +12,7 @@ import abc
 import math
 
 from sake_sim.gripper import params as P
+from sake_sim.gripper.springs import spring_torque  # noqa: F401 (the engines' springs)
 from sake_sim.model import build_urdf, geometry
 from sake_sim.model.names import ALL_SENSORS
 
@@ -176,8 +177,3 @@ class Backend(abc.ABC):
                 and min(velocities) >= -limit):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
                                % (self.name, self.time, positions, velocities))
-
-
-def spring_torque(q, rate):
-    """Torsion spring with preload toward the open stop, N m."""
-    return -rate * (q - P.SPRING_REST_ANGLE) - P.SPRING_PRELOAD

@@ -29,7 +29,8 @@ import math
 
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
-from sake_sim.gripper import tendon
+from sake_sim.gripper import springs, tendon
+from sake_sim.gripper.springs import spring_torque
 from sake_sim.gripper.algorithm1 import FingerUnderactuation
 from sake_sim.gripper.driver import Driver, Mode
 from sake_sim.gripper.servo import GearTrain, ServoLaw, motor_command
@@ -184,14 +185,24 @@ class GripperController:
         rate = tendon.closure_rate(qd)
         tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
                                  sp.torque, T)[0]
-        speed, _ = motor_command(tau)
+        # The motor's speed under the springs it drives (a DC motor's quasi-static speed,
+        # (tau - load) / b): a position held against them has an equilibrium at rest.
+        speed, _ = motor_command(tau - self._spring_load(q))
         # The joints the tendon moves, less those on their closed stop (the stop, not the
         # motor, takes their load there: they give no way, like a stalled joint).
         moving = [w > 0.0 and qj < _ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
         held = self.gear_train.torque(tau, tendon.load(self.backend.joint_efforts(), moving),
                                       rate)
         self.servo_torque = held
-        self.torques = torques = tendon.joint_torques(held)
+        if tau < 0.0:
+            # Paying out, the tendon cannot push a finger open, nor hold one closed with more
+            # than the springs pull on it: it only restrains them to the servo's speed. (With
+            # the motor's torque here, a base held by Algorithm 1 pressed two interlocked
+            # fingers together and an open goal never opened them.)
+            torques = tuple(-spring_torque(qj, rate) for qj, rate in zip(q, springs.RATES))
+        else:
+            torques = tendon.joint_torques(held)
+        self.torques = torques
         f1, f2 = self.fingers
         b1, t1 = f1.step(new_pos, q[0], q[1], d[0] <= r, d[1] <= r)
         b2, t2 = f2.step(new_pos, q[2], q[3], d[2] <= r, d[3] <= r)
@@ -199,15 +210,24 @@ class GripperController:
         self._routes = routes = _ROUTE[f1.phase] + _ROUTE[f2.phase]
         # Each joint's motor: the tendon's speed where Algorithm 1 sends it, else held
         # at its target; the tension at its pulley as its limit. A motor never drives a
-        # joint into a stop: within the period it at most reaches it.
+        # joint into a stop: within the period it covers at most half the way there
+        # (DART exploded when a base met its stop at the tendon's 4.5 rad/s).
         lo, hi, friction = P.JOINT_LOWER, P.JOINT_UPPER, P.SERVO_BACKDRIVE_FRICTION
+        half_rate = 0.5 / T
         speeds, limits = [], []
         for route, target, qj, tj in zip(routes, targets, q, torques):
             v = route * speed if route else _HOLD_RATE * (target - qj)
-            v_lo, v_hi = (lo - qj) / T, (hi - qj) / T
+            v_lo, v_hi = (lo - qj) * half_rate, (hi - qj) * half_rate
             speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
             limits.append(tj if tj > friction else friction)
         self.backend.set_joint_motors(speeds, limits)
+
+    def _spring_load(self, q):
+        """The springs' torque on the servo's shaft through the joints the tendon moves now,
+        N m (virtual work: each joint's spring times its speed per shaft speed)."""
+        k = P.SERVO_TURN_PER_CLOSURE
+        return sum(route * -spring_torque(qj, rate)
+                   for route, qj, rate in zip(self._routes, q, springs.RATES)) / k
 
     def _on_new_setpoint(self, sp, t, q, tendon):
         if sp.mode == Mode.RELEASED:
