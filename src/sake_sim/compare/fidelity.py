@@ -198,17 +198,20 @@ def push_and_creep(engine, push_time=MUJOCO_PUSH_TIME, creep_time=MUJOCO_CREEP_T
     return {"push": M.distance(start[:2], here[:2]), "creep": M.distance(rel0, rel1)}
 
 
-def largest_payload(engine, pinch=False, lo=0.1, hi=20.0, iterations=7, **options):
-    """The heaviest pipe held (kg), by bisection between ``lo`` (held) and ``hi`` (not held)
-    in ``iterations`` trials; (lo, hi) if the bracket does not hold."""
-    if not hold_payload(engine, lo, pinch, **options)["held"]:
-        return 0.0
-    if hold_payload(engine, hi, pinch, **options)["held"]:
-        return hi
-    for _ in range(iterations):
-        mid = math.sqrt(lo * hi)  # masses span two decades: bisect in log
-        if hold_payload(engine, mid, pinch, **options)["held"]:
-            lo = mid
-        else:
-            hi = mid
-    return lo
+#: The masses a payload sweep tries, kg: wrapped 0.5..10, pinched 0.25..5 (HW rates 5 and 2.5).
+WRAP_MASSES = tuple(0.5 * k for k in range(1, 21))
+PINCH_MASSES = tuple(0.25 * k for k in range(1, 21))
+
+
+def payload_sweep(engine, pinch=False, masses=None, **options):
+    """Holds the pipe at every mass of ``masses`` (kg, ascending; default WRAP_MASSES or
+    PINCH_MASSES). Returns dict: ``held`` (mass -> held), ``up_to`` (the heaviest mass
+    with every lighter one held, 0 if the lightest falls), ``heaviest`` (held at all)."""
+    masses = masses or (PINCH_MASSES if pinch else WRAP_MASSES)
+    held = {m: hold_payload(engine, m, pinch, **options)["held"] for m in masses}
+    up_to = 0.0
+    for m in masses:
+        if not held[m]:
+            break
+        up_to = m
+    return {"held": held, "up_to": up_to, "heaviest": max([m for m in masses if held[m]] or [0.0])}

@@ -185,21 +185,22 @@ class GripperController:
         rate = tendon.closure_rate(qd)
         tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
                                  sp.torque, T)[0]
-        # The motor's speed under the springs it drives (a DC motor's quasi-static speed,
-        # (tau - load) / b): a position held against them has an equilibrium at rest.
-        speed, _ = motor_command(tau - self._spring_load(q))
         # The joints the tendon moves, less those on their closed stop (the stop, not the
         # motor, takes their load there: they give no way, like a stalled joint).
         moving = [w > 0.0 and qj < _ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
-        held = self.gear_train.torque(tau, tendon.load(self.backend.joint_efforts(), moving),
-                                      rate)
+        gears = self.gear_train
+        held = gears.torque(tau, tendon.load(self.backend.joint_efforts(), moving), rate)
         self.servo_torque = held
+        # The motor's speed: driving, under the springs it moves (a DC motor's quasi-static
+        # speed (tau - load) / b, so that a position held against them is at rest, not a
+        # limit cycle); stuck on a grip, its free speed (the joints stall and press).
+        speed = motor_command(tau if gears.stuck else tau - self._spring_load(q))[0]
         if tau < 0.0:
             # Paying out, the tendon cannot push a finger open, nor hold one closed with more
             # than the springs pull on it: it only restrains them to the servo's speed. (With
             # the motor's torque here, a base held by Algorithm 1 pressed two interlocked
             # fingers together and an open goal never opened them.)
-            torques = tuple(-spring_torque(qj, rate) for qj, rate in zip(q, springs.RATES))
+            torques = tuple(-spring_torque(qj, k) for qj, k in zip(q, springs.RATES))
         else:
             torques = tendon.joint_torques(held)
         self.torques = torques
