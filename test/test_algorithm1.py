@@ -96,3 +96,26 @@ def test_targets_stay_within_the_joint_limits():
     f.step(0.5, 0.5, 0.0, True, False)
     base, tip = f.step(10.0, 0.5, 0.0, True, False)
     assert tip == P.JOINT_UPPER
+
+
+def test_a_tip_held_off_its_stop_lets_the_base_open():  # issue 13: the finger never reopened
+    f = closing_finger()
+    f.step(0.5, 0.5, 0.0, True, False)
+    f.step(1.5, 0.5, 1.0, True, False)
+    # opening, but the tip rests on something just above the "opened" tolerance
+    stuck = P.TIP_OPEN_TOLERANCE + 0.01
+    for ref in (1.0, 0.5, 0.0):
+        base, tip = f.step(ref, 0.5, stuck, False, False)
+    assert tip == P.JOINT_LOWER
+    assert base == pytest.approx(0.0)  # newPos - posOfTip, clipped at the open stop
+    assert f.phase == "open_tip"
+
+
+def test_a_tip_that_follows_keeps_the_base_until_it_is_open():  # lines 14-15, unchanged
+    f = closing_finger()
+    f.step(0.5, 0.5, 0.0, True, False)
+    f.step(1.5, 0.5, 1.0, True, False)
+    before = f.base
+    base, tip = f.step(1.2, 0.5, 0.71, False, False)  # tip within tolerance of 0.7
+    assert tip == pytest.approx(0.7)
+    assert base == before  # the base waits for the tip

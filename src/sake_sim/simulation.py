@@ -8,6 +8,7 @@ driver.
 import threading
 
 from sake_sim import backends
+from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import command as C
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
@@ -36,10 +37,13 @@ class SimGripper:
         self.backend = backend
         rules = NoeticRules() if interface == "noetic" else DriverRules()
         driver = Driver(rules) if calibration_duration is None else Driver(rules, calibration_duration)
+        self._servo_form = servo_form
         self.controller = GripperController(backend, driver, servo_form=servo_form)
         self.lock = threading.RLock()
         self._ticket = None
         self._calibration = None
+        #: Divergences recovered from, oldest first: (sim time, cause), for diagnostics.
+        self.faults = []
 
     @property
     def driver(self):
@@ -61,9 +65,16 @@ class SimGripper:
             self._finish(self.controller.driver.cancel(self.controller.tendon))
 
     def calibrate(self):
-        """Starts calibration; returns an Event set when it (and the opening after it) ends."""
+        """Starts calibration; returns an Event set when it (and the opening after it) ends.
+
+        A call while a calibration runs joins it: it gets the running calibration's
+        Event, so every caller returns when that one has finished (restarting it would
+        orphan the first caller's Event: its service call never returned).
+        """
         with self.lock:
             c = self.controller
+            if self._calibration is not None and c.driver.calibrating:
+                return self._calibration
             self._finish(c.driver.calibrate(self.backend.time, c.tendon))
             self._calibration = threading.Event()
             return self._calibration
@@ -76,12 +87,37 @@ class SimGripper:
     def step(self):
         with self.lock:
             c = self.controller
-            c.step()
+            try:
+                c.step()
+            except PhysicsError as e:
+                self._recover(e)
+                return
             while c.reports:
                 self._finish(c.reports.pop(0))
             if self._calibration is not None and not c.driver.calibrating:
                 self._calibration.set()
                 self._calibration = None
+
+    def _recover(self, error):
+        """After a divergence: the goal in flight ends ABORTED with the cause, the world
+        goes back to the scene's initial state (its clock runs on) and a fresh controller
+        takes over, released, as after a power cycle of the servo. The cause is kept in
+        ``faults`` for the node's diagnostics."""
+        text = "simulation diverged (%s); the world was reset to the scene's initial state" % (
+            error,)
+        old = self.controller.driver
+        self.backend.restart()
+        self.controller = GripperController(
+            self.backend, Driver(old.rules, old.calibration_duration), servo_form=self._servo_form)
+        if self._ticket is not None:
+            self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0, False, False,
+                                       text))
+            self._ticket = None
+        if self._calibration is not None:
+            self._calibration.set()
+            self._calibration = None
+        self.faults.append((self.backend.time, text))
+        del self.faults[:-10]  # the latest few are enough for diagnostics
 
     def abort_all(self):
         """Ends every waiting goal (at shutdown) so no client is left hanging."""

@@ -64,6 +64,14 @@ class Backend(abc.ABC):
     def reset(self, seed=0):
         """Back to the scene's initial state, objects placed with ``seed``'s offsets."""
 
+    def restart(self):
+        """Back to the scene's initial state (seed 0) with the clock running on: a
+        recovery from a divergence must not send ROS time backwards. Both engines count
+        time in ``_steps``."""
+        steps = self._steps
+        self.reset(0)
+        self._steps = steps
+
     @abc.abstractmethod
     def step(self, n=1):
         """Advances ``n`` time steps holding every command; raises PhysicsError on divergence."""

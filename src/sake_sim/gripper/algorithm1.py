@@ -21,7 +21,10 @@ Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
    the base). We keep the last direction when the reference does not move.
 4. Line 9 tests ``posOfTip < 0`` for "tip completely opened"; a measured angle
    at the open stop is 0 give or take the contact solver, so we test
-   ``posOfTip <= TIP_OPEN_TOLERANCE``.
+   ``posOfTip <= TIP_OPEN_TOLERANCE``. A tip that cannot get there (it rests on
+   something) would keep the base closed for ever, so a tip held more than
+   TIP_PUSHED_TOLERANCE off its opening target hands the rest of the opening to
+   the base (``newPos - posOfTip``): the tendon's slack lets any joint open.
 5. Where a branch does not assign a joint (the base in lines 17-18), its
    target stays as it was, as a V-REP joint keeps its last target.
 
@@ -83,6 +86,12 @@ class FingerUnderactuation:
                 # further closed: a target left ahead of a blocked base would snap
                 # the base shut once the tip lets go of the object.
                 self.base = min(self.base, base_angle)
+                if tip_angle - self.tip > P.TIP_PUSHED_TOLERANCE:
+                    # A tip held closed off its target (resting on an object, or short of
+                    # the tolerance above its stop): the tendon's slack goes to the base,
+                    # which opens by what the tip cannot (issue 13: held at its target,
+                    # the base never opened and the finger stayed closed).
+                    self.base = min(self.base, _clip(new_pos - tip_angle))
                 self.phase = "open_tip"
             return self.base, self.tip
         if not self.base_stopped:

@@ -25,6 +25,7 @@ from sake_sim.gripper.driver import Driver, Mode
 from sake_sim.gripper.servo import ServoLaw, motor_command
 from sake_sim.gripper.trajectory import MinimumJerk
 from sake_sim.model.names import ALL_SENSORS
+from sake_sim.scenes import objects
 
 ACTUATIONS = ("algorithm1", "coupled")
 
@@ -65,6 +66,8 @@ class GripperController:
         # speed, and a step change of the lift's speed shook the object loose.
         self.lift_reference = MinimumJerk()
         self._lifting = False
+        #: Where the last lift move stopped because it was blocked, m; None if it was not.
+        self.lift_stalled = None
         self.targets = (0.0,) * 4
         self.torques = (0.0,) * 4
         self.sensor_distances = _NOT_SAMPLED  # m; NaN: not sampled (see sensors_read)
@@ -127,10 +130,7 @@ class GripperController:
             sampled = ALL_SENSORS if self.sense_all else read
             self.sensor_distances = b.proximity_distances(sampled) if sampled else _NOT_SAMPLED
         if self._lifting:
-            lift = self.lift_reference  # aim at where it is now, at its mean speed this period
-            here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
-            b.set_lift(here, (then - here) / self.period)
-            self._lifting = not lift.finished(t)
+            self._step_lift(t)
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
             b.set_joint_motors((0.0,) * 4, (P.SERVO_BACKDRIVE_FRICTION,) * 4)
@@ -186,14 +186,46 @@ class GripperController:
         self.reference.hold(tendon, t)
         self.reference.retarget(sp.closure, t, max_speed=reference_speed(sp.torque))
 
+    def _step_lift(self, t):
+        """One period of a lift move; a lift blocked by something (the palm or the closed
+        fingers pressed on an object) stops where it is, as an arm's collision detection
+        stops the arm: pushing on at the lift's force crushed the fingers past their stops
+        (Bullet: jammed fingers that could no longer open) or made DART diverge."""
+        b, lift = self.backend, self.lift_reference
+        here, then = lift.sample(t)[0], lift.sample(t + self.period)[0]
+        measured = b.lift_position()
+        if abs(here - measured) > P.LIFT_STALL_LAG or (then < here and self._pressing()):
+            lift.hold(measured, t)
+            b.set_lift(measured, 0.0)
+            self._lifting = False
+            self.lift_stalled = measured
+            return
+        b.set_lift(here, (then - here) / self.period)  # where it is now, at its mean speed
+        self._lifting = not lift.finished(t)
+
+    def _pressing(self):
+        """A gripper link pressed into an object deeper than LIFT_STALL_PENETRATION (DART's
+        lift is prescribed motion: it never lags, whatever it pushes into)."""
+        return any(c.penetration > P.LIFT_STALL_PENETRATION for c in self.backend.contacts())
+
+    def lowest_lift(self):
+        """The lowest lift height, m: the lift's travel, and the palm's face no lower than
+        the floor (the scene's mount height minus the palm's depth)."""
+        scene = getattr(self.backend, "scene", None)
+        floor = -math.inf if scene is None else objects.lowest_lift(scene)
+        return max(P.LIFT_LOWER, floor)
+
     def lift_to(self, height):
-        """Moves the mount to ``height`` (m) on a minimum-jerk path at the lift's speed."""
+        """Moves the mount to ``height`` (m) on a minimum-jerk path at the lift's speed,
+        clipped to [lowest_lift(), LIFT_UPPER]; returns the height it goes to."""
         t = self.backend.time
         if not self._lifting:
             self.lift_reference.hold(self.backend.lift_position(), t)
-        self.lift_reference.retarget(min(max(height, P.LIFT_LOWER), P.LIFT_UPPER), t,
-                                     max_speed=P.LIFT_SPEED)
+        target = min(max(height, self.lowest_lift()), P.LIFT_UPPER)
+        self.lift_reference.retarget(target, t, max_speed=P.LIFT_SPEED)
         self._lifting = True
+        self.lift_stalled = None
+        return target
 
     def mean_torque(self):
         a, b, c, d = self.torques

@@ -217,6 +217,15 @@ LIFT_LOWER = -0.5
 LIFT_UPPER = 0.5
 LIFT_FORCE = 200.0  # N
 LIFT_SPEED = 0.2  # m/s
+#: A lift lagging its reference by more than this is blocked and stops there, m.
+#: CHOSEN: the lift servo (feed-forward + POSITION_SERVO_TIME_CONSTANT) tracks a free
+#: move within ~0.1 mm, and the palm or closed fingers landing on an object build
+#: this lag within a few control periods (2 cm at LIFT_SPEED is 0.1 s).
+LIFT_STALL_LAG = 0.005
+#: ... or, moving down, presses a gripper link this deep into an object, m. CHOSEN:
+#: a few times a held grasp's penetration (< 1 mm on both engines, see the comparison),
+#: so a grasp being lowered onto the floor does not stop the lift; DART's lift never lags.
+LIFT_STALL_PENETRATION = 0.003
 #: Gap between the palm's front face and the top of the object the gripper is
 #: placed over (lift = 0), m. CHOSEN: close, but not touching.
 PALM_CLEARANCE = 0.005

@@ -96,3 +96,9 @@ def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE):
                      palm_clearance=palm_clearance)
     raise ValueError("unknown object %r; choose one of: %s, empty, or a path to a .urdf"
                      % (name, ", ".join(object_names())))
+
+
+def lowest_lift(scene):
+    """Lift height (m, negative: down) at which the palm's face reaches the floor: the
+    scene's mount height is the world z of the lift's zero, the face is PALM_DEPTH below it."""
+    return PALM_DEPTH - scene.mount_height

@@ -1,0 +1,87 @@
+"""Issue 13 on the simulation core (real engines): overlapping calibrations, divergence
+recovery, the lift's floor and stall."""
+import math
+import threading
+
+import pytest
+
+from sake_sim.backends.base import PhysicsError
+from sake_sim.gripper import params as P
+from sake_sim.gripper.driver import Goal, Outcome
+from sake_sim.scenes import objects
+from sake_sim.simulation import Simulation
+
+
+@pytest.fixture(params=["bullet", "dart"])
+def sim(request):
+    s = Simulation({"main": [1]}, engine=request.param, scene=objects.scene_for("soup_can"),
+                   calibration_duration=0.5)
+    yield s
+    s.close()
+
+
+def test_a_second_calibration_joins_the_running_one(sim):
+    g = sim.grippers["main"]
+    first = g.calibrate()
+    sim.run(0.2)
+    second = g.calibrate()
+    for _ in range(int(3.0 / sim.period)):
+        if first.is_set() and second.is_set():
+            break
+        sim.step()
+    assert first.is_set() and second.is_set()  # both callers return
+
+
+def test_a_divergence_aborts_the_goal_resets_the_world_and_keeps_stepping(sim, monkeypatch):
+    g = sim.grippers["main"]
+    ticket = g.start(Goal.from_percent(0.0, 100.0))
+    sim.run(0.3)
+    t_before = sim.time
+    b = g.backend
+    real_step = type(b).step
+
+    def diverge(self, n=1):
+        real_step(self, n)
+        raise PhysicsError("%s diverged (test)" % self.name)
+
+    monkeypatch.setattr(type(b), "step", diverge)
+    sim.step()
+    monkeypatch.setattr(type(b), "step", real_step)
+    assert ticket.done.is_set()
+    assert ticket.report.outcome == Outcome.ABORTED
+    assert "diverged" in ticket.report.text and "reset" in ticket.report.text
+    assert g.faults and "diverged" in g.faults[-1][1]
+    assert sim.time >= t_before  # the clock runs on: ROS time never goes back
+    assert max(b.joint_positions()) < 0.01  # the scene's initial state: open, can standing
+    assert b.object_pose("soup_can")[0][2] == pytest.approx(0.5 * 0.101, abs=1e-3)
+    t2 = g.start(Goal.from_percent(0.0, 100.0))  # and it keeps serving
+    for _ in range(int(6.0 / sim.period)):
+        if t2.done.is_set():
+            break
+        sim.step()
+    assert t2.done.is_set() and t2.report.outcome == Outcome.SUCCEEDED
+
+
+def test_a_lift_into_the_floor_stops_at_the_floor(sim):
+    g = sim.grippers["main"]
+    scene = g.backend.scene
+    floor = objects.PALM_DEPTH - scene.mount_height
+    assert g.controller.lift_to(P.LIFT_LOWER) == pytest.approx(max(P.LIFT_LOWER, floor))
+    assert g.controller.lift_to(-0.1) == -0.1  # inside: unchanged
+
+
+def test_a_lift_down_onto_the_object_stops_on_it(sim):
+    """Close in the air, go down onto the can: the lift stops on it instead of pushing
+    the fingers through their stops (Bullet) or the can through the floor (DART)."""
+    g = sim.grippers["main"]
+    c, b = g.controller, g.backend
+    c.lift_to(0.3)
+    sim.run(3.5)
+    g.start(Goal.from_percent(0.0, 100.0))
+    sim.run(2.0)
+    c.lift_to(-0.1)
+    sim.run(3.0)
+    assert c.lift_stalled is not None and c.lift_stalled > -0.1
+    assert b.lift_position() == pytest.approx(c.lift_stalled, abs=0.003)
+    can = b.object_pose("soup_can")[0]
+    assert can[2] > 0.5 * 0.101 - 0.003  # not pushed into the floor
