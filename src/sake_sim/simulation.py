@@ -12,6 +12,7 @@ from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import command as C
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
+from sake_sim.scenes import validate
 
 
 class Ticket:
@@ -144,6 +145,8 @@ class Simulation:
     def __init__(self, grippers, engine="bullet", scene=None, interface="driver", gui=False,
                  servo_form="standard", timestep=None, calibration_duration=None):
         self.grippers = {}
+        if scene is not None:
+            validate.check_scene(scene)  # a bad object file fails here, naming file and field
         for i, (name, ids) in enumerate(grippers.items()):
             b = backends.create(engine, gui=(gui and i == 0), timestep=timestep)
             b.load(scene)

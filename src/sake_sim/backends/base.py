@@ -171,6 +171,10 @@ class Backend(abc.ABC):
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         """Teleports an object (at rest)."""
 
+    @abc.abstractmethod
+    def object_velocity(self, name):
+        """World linear (m/s) and angular (rad/s) velocity of an object, two 3-tuples."""
+
     # --- helpers shared by the engines ------------------------------------
     def check_finite(self, positions, velocities):
         """Raises PhysicsError on NaN, infinities or exploding joint speeds (every step)."""
@@ -182,6 +186,23 @@ class Backend(abc.ABC):
                 and min(velocities) >= -limit):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
                                % (self.name, self.time, positions, velocities))
+
+
+    def check_objects(self):
+        """Raises PhysicsError when an object's pose or speed is not finite, it left the
+        world (OBJECT_WORLD_BOUND) or it moves faster than OBJECT_DIVERGENCE_SPEED (every
+        step, as the joints): a thrown or vanished object is a divergence, not silence."""
+        bound, v_max, w_max = P.OBJECT_WORLD_BOUND, P.OBJECT_DIVERGENCE_SPEED, \
+            P.OBJECT_DIVERGENCE_SPIN
+        for spec in self.scene.objects:
+            (x, y, z), quat = self.object_pose(spec.name)
+            v, w = self.object_velocity(spec.name)
+            total = x + y + z + sum(quat) + sum(v) + sum(w)
+            if not (-_HUGE < total < _HUGE and abs(x) < bound and abs(y) < bound
+                    and -bound < z < bound and v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v_max * v_max
+                    and w[0] * w[0] + w[1] * w[1] + w[2] * w[2] < w_max * w_max):
+                raise PhysicsError("%s diverged at t=%.3f s: object %r at %s moving %s m/s, %s rad/s"
+                                   % (self.name, self.time, spec.name, (x, y, z), v, w))
 
 
 def spring_torque(q, rate):

@@ -185,6 +185,8 @@ class BulletBackend(Backend):
         self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
+        if self._objects:
+            self.check_objects()
 
     def _read_state(self):
         s = pybullet.getJointStates(self._gripper, self._state_joints,
@@ -262,6 +264,9 @@ class BulletBackend(Backend):
         body = self._objects[name]
         self._p.resetBasePositionAndOrientation(body, position, orientation)
         self._p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
+
+    def object_velocity(self, name):
+        return self._p.getBaseVelocity(self._objects[name])
 
     # Bullet-only extras used by the picture tools.
     @property

@@ -288,6 +288,8 @@ class DartBackend(Backend):
         self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
+        if self._objects:
+            self.check_objects()
 
     def _update_stops(self, velocities):
         """Lifts the stop of a joint whose motor drives it off that stop (DART would skip
@@ -384,6 +386,11 @@ class DartBackend(Backend):
     def object_pose(self, name):
         T = self._objects[name].getBodyNode(0).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
+
+    def object_velocity(self, name):
+        bn = self._objects[name].getBodyNode(0)
+        return (tuple(float(x) for x in bn.getLinearVelocity()),
+                tuple(float(x) for x in bn.getAngularVelocity()))
 
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         sk = self._objects[name]

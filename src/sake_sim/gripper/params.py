@@ -231,3 +231,11 @@ LIFT_STALL_PENETRATION = 0.003
 PALM_CLEARANCE = 0.005
 #: Joint speeds above this are taken as divergence, rad/s. CHOSEN (~30x the limit).
 DIVERGENCE_VELOCITY = 100.0
+#: An object faster than this is taken as divergence, m/s; spinning faster, rad/s.
+#: CHOSEN: the gripper moves it at < 1 m/s (LIFT_SPEED, a fingertip at the joint
+#: limit), a dropped object reaches ~3 m/s from the lift's top; DART threw one at 888 m/s.
+OBJECT_DIVERGENCE_SPEED = 20.0
+OBJECT_DIVERGENCE_SPIN = 500.0
+#: An object this far from the world's origin (any axis) has left the world, m.
+#: CHOSEN: DART's floor is 10 m square; a knocked-over can rolls a few decimetres.
+OBJECT_WORLD_BOUND = 5.0
