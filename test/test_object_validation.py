@@ -69,3 +69,28 @@ def test_a_vanished_object_is_a_divergence_and_the_world_is_reset(engine, where)
         assert len(g.faults) == 1
     finally:
         sim.close()
+
+
+@pytest.mark.parametrize("engine", ["bullet", "dart"])
+def test_a_knocked_over_can_stops_rolling(engine):
+    """Rolling resistance (issue 13: a rolling can went 57-105 m on Bullet)."""
+    sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for("soup_can"))
+    try:
+        b = sim.grippers["main"].backend
+        # lying on its side (axis along y), rolling along x at 0.3 m/s (a fingertip's speed)
+        b.set_object_pose("soup_can", (0.3, 0.0, 0.034), (0.7071068, 0.0, 0.0, 0.7071068))
+        if engine == "bullet":
+            b.client.resetBaseVelocity(b._objects["soup_can"], (0.3, 0.0, 0.0), (0.0, 0.3 / 0.033, 0.0))
+        else:
+            sk = b._objects["soup_can"]
+            v = sk.getVelocities()
+            v[:] = 0.0
+            v[1], v[3] = 0.3 / 0.033, 0.3  # world-ish spin about y and speed along x
+            sk.setVelocities(v)
+        sim.run(8.0)
+        (x, y, z), _ = b.object_pose("soup_can")
+        assert abs(x - 0.3) < 2.0, x  # free rolling: 2.4 m in 8 s (and 57-105 m in the issue)
+        lin, ang = b.object_velocity("soup_can")
+        assert math.hypot(*lin) < 0.5 * 0.3  # slowed down
+    finally:
+        sim.close()

@@ -143,6 +143,10 @@ class Backend(abc.ABC):
     def contacts(self):
         """Contacts between gripper links and objects (list of Contact)."""
 
+    @abc.abstractmethod
+    def floor_contacts(self):
+        """Contacts between gripper links and the floor (list of Contact, object "floor")."""
+
     def set_lift(self, height, velocity=0.0):
         """Target of the lift axis, m above its start, and its speed there (feed-forward),
         m/s. The lift's velocity motor tracks it (lift_velocity)."""

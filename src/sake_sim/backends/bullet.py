@@ -130,7 +130,9 @@ class BulletBackend(Backend):
             else:
                 raise ValueError("unknown shape %r" % spec.shape)
             body = p.createMultiBody(spec.mass, col, vis)
-        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION)
+        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
+                         rollingFriction=P.OBJECT_ROLLING_FRICTION,
+                         spinningFriction=P.OBJECT_SPINNING_FRICTION)
         return body
 
     def reset(self, seed=0):
@@ -245,6 +247,11 @@ class BulletBackend(Backend):
                 out.append(Contact(self._link_names.get(c[3], str(c[3])), name, c[6], c[7],
                                    max(-c[8], 0.0), c[9]))
         return out
+
+    def floor_contacts(self):
+        return [Contact(self._link_names.get(c[3], str(c[3])), "floor", c[6], c[7],
+                        max(-c[8], 0.0), c[9])
+                for c in self._p.getContactPoints(self._gripper, self._floor)]
 
     def lift_position(self):
         return self._lift_q

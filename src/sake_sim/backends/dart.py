@@ -233,6 +233,12 @@ class DartBackend(Backend):
         self._add_shape(bn, shape, P.OBJECT_FRICTION, spec.rgba)
         inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
         bn.setInertia(inertia)
+        # No rolling resistance in DART: damp the free joint's rotation (its DOFs 0-2)
+        # to the same torque at OBJECT_ROLLING_REFERENCE_SPIN (params).
+        damping = P.OBJECT_ROLLING_FRICTION * m * -P.GRAVITY / P.OBJECT_ROLLING_REFERENCE_SPIN
+        joint = bn.getParentJoint()
+        for i in range(3):
+            joint.setDampingCoefficient(i, damping)
         self._world.addSkeleton(sk)
         return sk
 
@@ -373,6 +379,21 @@ class DartBackend(Backend):
                 out.append(Contact(n1, s2, tuple(float(x) for x in c.point),
                                    tuple(float(x) for x in normal),
                                    float(c.penetrationDepth), None))
+        return out
+
+    def floor_contacts(self):
+        out = []
+        gripper_links = set(names.GRIPPER_LINKS)
+        for c in self._world.getLastCollisionResult().getContacts():
+            b1 = c.collisionObject1.getShapeFrame().asShapeNode().getBodyNodePtr()
+            b2 = c.collisionObject2.getShapeFrame().asShapeNode().getBodyNodePtr()
+            s1, s2 = b1.getSkeleton().getName(), b2.getSkeleton().getName()
+            if s1 == "floor" and b2.getName() in gripper_links:
+                b1, b2 = b2, b1
+            elif not (s2 == "floor" and b1.getName() in gripper_links):
+                continue
+            out.append(Contact(b1.getName(), "floor", tuple(float(x) for x in c.point),
+                               tuple(float(x) for x in c.normal), float(c.penetrationDepth), None))
         return out
 
     def lift_position(self):

@@ -204,9 +204,12 @@ class GripperController:
         self._lifting = not lift.finished(t)
 
     def _pressing(self):
-        """A gripper link pressed into an object deeper than LIFT_STALL_PENETRATION (DART's
-        lift is prescribed motion: it never lags, whatever it pushes into)."""
-        return any(c.penetration > P.LIFT_STALL_PENETRATION for c in self.backend.contacts())
+        """A gripper link pressed into an object or the floor deeper than
+        LIFT_STALL_PENETRATION (DART's lift is prescribed motion: it never lags, whatever
+        it pushes into)."""
+        b = self.backend
+        return any(c.penetration > P.LIFT_STALL_PENETRATION
+                   for c in b.contacts() + b.floor_contacts())
 
     def lowest_lift(self):
         """The lowest lift height, m: the lift's travel, and the palm's face no lower than

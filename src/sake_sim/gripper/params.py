@@ -72,6 +72,20 @@ JOINT_DAMPING = 0.0
 FINGER_FRICTION = 1.0
 OBJECT_FRICTION = 0.8
 FLOOR_FRICTION = 0.6
+#: Rolling resistance of an object on the floor: the lever b of the resisting torque
+#: b * N, m. b = c r with the dimensionless coefficient c: Wikipedia "Rolling
+#: resistance" lists c = 0.001-0.002 for steel wheels on rails and 0.010-0.015 for car
+#: tyres on concrete. CHOSEN c = 0.01 (a tin can or ball on a table is neither rigid
+#: steel on steel nor a tyre) on the soup can's radius (33 mm): b = 0.33 mm. Without
+#: it, a knocked-over can rolled 57-105 m on Bullet (issue 13).
+OBJECT_ROLLING_FRICTION = 0.01 * 0.033
+#: Spinning (torsional) resistance about the contact normal, m. CHOSEN: the same lever.
+OBJECT_SPINNING_FRICTION = OBJECT_ROLLING_FRICTION
+#: DART has no rolling resistance (dartpy 6.20's DynamicsAspect offers friction,
+#: restitution and slip only): an object's free joint gets a rotational damping that
+#: gives the same torque as the rolling resistance of its weight at this spin, rad/s.
+#: CHOSEN: a can rolling at ~3 cm/s, where Bullet's rolling friction stops it.
+OBJECT_ROLLING_REFERENCE_SPIN = 1.0
 
 # --------------------------------------------------------------------------
 # Proximity sensors (PAPER II-B.2 and II-D: they fire slightly before touch)

@@ -27,8 +27,10 @@ def result_from_report(report):
                                 stalled=report.stalled, reached_goal=report.reached_goal)
 
 
-def result_for_rejected(cmd):
-    return GripperCommandResult(position=float("nan"), effort=0.0, stalled=False,
+def result_for_rejected(closure, torque):
+    """A rejected goal moved nothing: the result reports where the fingers are."""
+    return GripperCommandResult(position=C.closure_to_percent(closure),
+                                effort=C.torque_to_effort(torque), stalled=False,
                                 reached_goal=False)
 
 
@@ -41,6 +43,12 @@ def noetic_result_from_report(report):
     return GripperCommandResult(position=C.closure_to_noetic(report.closure),
                                 effort=report.torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
                                 stalled=report.stalled, reached_goal=report.reached_goal)
+
+
+def noetic_result_for_rejected(closure, torque):
+    return GripperCommandResult(position=C.closure_to_noetic(closure),
+                                effort=torque / P.JOINT_TORQUE_AT_FULL_EFFORT,
+                                stalled=False, reached_goal=False)
 
 
 def noetic_feedback(closure, torque):

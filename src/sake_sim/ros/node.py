@@ -54,6 +54,66 @@ DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulated servo does not heat: it reports this temperature and voltage. CHOSEN.
 SERVO_TEMPERATURE = 35.0  # deg C (real driver warns at 65, errors at 70)
 SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
+#: /diagnostics reports a recovered divergence as ERROR for this long, s of sim time.
+#: CHOSEN: five of the 1 Hz messages, so a monitor sampling them cannot miss it.
+FAULT_REPORT_PERIOD = 5.0
+#: A goal stamped further than this ahead of sim time is re-stamped, s. CHOSEN: far
+#: above a client's clock skew on one machine; a wall-clock stamp is ~1.7e9 s ahead.
+FUTURE_STAMP_TOLERANCE = 1.0
+
+
+class GoalGuard:
+    """Two hooks on actionlib's ActionServer (the SimpleActionServer's lower half).
+
+    * A goal stamped in the future (a client on wall time while the node runs on
+      /use_sim_time) is re-stamped with the current sim time before the
+      SimpleActionServer orders goals by stamp: left as it is, every later goal
+      with a sim-time stamp was older and got RECALLED until sim time caught up.
+      Warned once per client.
+    * A cancel of an unknown goal id leaves a goal-less placeholder in the server's
+      status list; every later cancel-all walked it and made actionlib log "Attempt
+      to get a goal id on an uninitialized ServerGoalHandle" (its debug line reads
+      the id before checking the handle). Placeholders are already RECALLING, so
+      later cancels skip them.
+    """
+
+    def __init__(self, server, base):
+        self.base = base
+        self.action_server = a = server.action_server
+        self.warned = set()
+        self._goal_cb, self._cancel_cb = a.internal_goal_callback, a.internal_cancel_callback
+        # ActionServer.initialize() subscribes with these attributes at start()
+        a.internal_goal_callback = self.on_goal
+        a.internal_cancel_callback = self.on_cancel
+
+    def on_goal(self, goal):
+        now = rospy.Time.now()
+        stamp = goal.goal_id.stamp
+        if stamp.to_sec() > now.to_sec() + FUTURE_STAMP_TOLERANCE:
+            caller = getattr(goal, "_connection_header", {}).get("callerid", "unknown")
+            if caller not in self.warned:
+                self.warned.add(caller)
+                rospy.logwarn("%s: goal from %s stamped %.1f s, %.1f s ahead of sim time: "
+                              "is it using /use_sim_time? Its goals are re-stamped with the "
+                              "sim time on arrival (warned once per client)",
+                              self.base, caller, stamp.to_sec(), stamp.to_sec() - now.to_sec())
+            goal.goal_id.stamp = now
+        self._goal_cb(goal)
+
+    def on_cancel(self, goal_id):
+        a = self.action_server
+        with a.lock:
+            placeholders = [st for st in a.status_list if st.goal is None]
+            if not placeholders:
+                return self._cancel_cb(goal_id)
+            known = {st.status.goal_id.id for st in placeholders}
+            a.status_list[:] = [st for st in a.status_list if st.goal is not None]
+            try:
+                self._cancel_cb(goal_id)
+            finally:
+                added = [st for st in a.status_list
+                         if st.goal is None and st.status.goal_id.id in known]
+                a.status_list[:] = [st for st in a.status_list if st not in added] + placeholders
 
 
 class GripperEndpoint:
@@ -71,6 +131,7 @@ class GripperEndpoint:
                         for o in gripper.backend.scene.objects}
         rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
         self.calibrate_srv = rospy.Service(base + "/calibrate", Empty, self.on_calibrate)
+        self.guard = GoalGuard(self.server, base)
 
     def start(self):
         self.server.start()
@@ -85,15 +146,26 @@ class GripperEndpoint:
         """Feedback while moving, or None: the real interface A driver sends none."""
         return None
 
+    def rejected_result(self):
+        """A rejected goal's result: what the gripper measures now (it did not move)."""
+        g = self.gripper
+        with g.lock:
+            return interface.result_for_rejected(g.closure(), g.controller.mean_torque())
+
     def on_lift(self, msg):
         h = msg.data
         if not math.isfinite(h):
             rospy.logerr("%s: lift height must be finite, got %r; ignored", self.base, h)
             return
         with self.gripper.lock:
-            self.gripper.controller.lift_to(h)
+            target = self.gripper.controller.lift_to(h)
+        if target != h:
+            rospy.logwarn("%s: lift %.3f m is outside [%.3f, %.3f] m (the palm at the floor, "
+                          "the lift's travel); going to %.3f m", self.base, h,
+                          self.gripper.controller.lowest_lift(), P.LIFT_UPPER, target)
 
     def on_calibrate(self, _req):
+        """Calibrates; a call while a calibration runs returns when that one has ended."""
         done = self.gripper.calibrate()
         while not done.wait(0.05):
             if rospy.is_shutdown():
@@ -105,7 +177,7 @@ class GripperEndpoint:
             sim_goal = self.goal_from_msg(goal.command)
         except C.BadCommand as e:
             rospy.logerr("%s: rejected goal: %s", self.base, e)
-            self.server.set_aborted(interface.result_for_rejected(goal.command), text=str(e))
+            self.server.set_aborted(self.rejected_result(), text=str(e))
             return
         try:
             self._follow(self.gripper.start(sim_goal))
@@ -151,6 +223,11 @@ class NoeticEndpoint(GripperEndpoint):
 
     def result(self, report):
         return interface.noetic_result_from_report(report)
+
+    def rejected_result(self):
+        g = self.gripper
+        with g.lock:
+            return interface.noetic_result_for_rejected(g.closure(), g.controller.mean_torque())
 
     def feedback(self):
         g = self.gripper
@@ -201,6 +278,7 @@ class SimNode:
             self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
         self.several = len(self.endpoints) > 1
         self._stop = threading.Event()
+        self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
         rospy.loginfo("sake_sim: %d gripper(s) %s on %s over %s, interface %s",
                       len(grippers), list(grippers), engine, obj, self.interface)
@@ -247,6 +325,8 @@ class SimNode:
         self._stop.set()
         for g in self.sim.grippers.values():
             g.abort_all()
+        if threading.current_thread() is self.thread:
+            return  # called from the physics thread itself (it asked for the shutdown)
         self.thread.join(timeout=30.0)
         if self.thread.is_alive():
             rospy.logwarn("sake_sim: physics thread did not stop; leaving the engines open")
@@ -263,14 +343,23 @@ class SimNode:
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
             try:
-                self.sim.step()
-            except Exception as e:  # PhysicsError or an engine fault: say so, end goals, stop
+                self.sim.step()  # recovers from divergences itself (SimGripper.faults)
+            except Exception as e:  # an engine fault: say so, end goals, stop
                 rospy.logfatal("sake_sim: simulation stopped: %s", e)
                 for g in self.sim.grippers.values():
                     g.abort_all()
                 rospy.signal_shutdown("simulation failed: %s" % e)
                 return
             n += 1
+            for g in self.sim.grippers.values():
+                if len(g.faults) and g.faults[-1] is not self._reported.get(g.name):
+                    self._reported[g.name] = g.faults[-1]
+                    rospy.logerr("sake_sim: gripper %s: %s", g.name, g.faults[-1][1])
+                stalled = g.controller.lift_stalled
+                if stalled is not None and self._stalls.get(g.name) != stalled:
+                    self._stalls[g.name] = stalled
+                    rospy.logwarn("sake_sim: gripper %s: the lift is blocked at %.3f m and "
+                                  "stopped there", g.name, stalled)
             if n % clock_every == 0 or n % js_every == 0:
                 stamp = rospy.Time.from_sec(self.sim.time)
                 try:
@@ -332,10 +421,15 @@ class SimNode:
     def publish_diagnostics(self, stamp):
         arr = DiagnosticArray()
         arr.header.stamp = stamp
+        now = self.sim.time
         for ep in self.endpoints:
+            faults = ep.gripper.faults
+            level, message = DiagnosticStatus.OK, "OK"
+            if faults and now - faults[-1][0] < FAULT_REPORT_PERIOD:
+                level, message = DiagnosticStatus.ERROR, faults[-1][1]
             for sid in ep.gripper.servo_ids:
                 arr.status.append(DiagnosticStatus(
-                    level=DiagnosticStatus.OK, message="OK",
+                    level=level, message=message,
                     name="Gripper '%s' servo %s" % (ep.gripper.name, sid), hardware_id=str(sid),
                     values=[KeyValue("Temperature", str(SERVO_TEMPERATURE)),
                             KeyValue("Voltage", str(SERVO_VOLTAGE))]))
