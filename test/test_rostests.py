@@ -20,4 +20,7 @@ def test_rostest(launch):
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=400)
     out = proc.stdout
+    # rostest says SUCCESS with "TESTS: 0" when the node under test died before the
+    # test node reported (issue 13's divergence): that is a failure.
     assert proc.returncode == 0 and "RESULT: SUCCESS" in out, out[-6000:]
+    assert " * TESTS: 0" not in out, out[-6000:]
