@@ -55,7 +55,7 @@ class Reliability(unittest.TestCase):
             t.join(timeout=60.0)
         self.assertEqual(len(done), 3, "a calibrate call never returned")
 
-    def test_2_a_future_stamped_goal_does_not_block_later_goals(self):
+    def test_6_a_future_stamped_goal_does_not_block_later_goals(self):
         raw = rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal, queue_size=1)
         rospy.sleep(1.0)
         msg = GripperCommandActionGoal()
