@@ -1,106 +1,49 @@
-"""Unpaced soak and goal fuzz of the simulation core (issue 13), no ROS.
+#!/usr/bin/env python3
+"""Soak and goal fuzz of the simulator through ROS (issue 13): its own master and
+roslaunch on loopback, unpaced (real_time_factor:=0), real actionlib clients.
 
     python bench/soak.py soak --minutes 16 --engine bullet --interface driver
     python bench/soak.py fuzz --goals 10000 --engine dart --interface noetic
 
-soak: goals, cancels, lifts and calibrations in a loop for N wall-clock minutes;
-prints the resident memory growth, the control-step rate (the node publishes
-joint_states every control step on interface A, every second one on B) and the
-goal outcomes. fuzz: random and malformed goals (NaN, infinities, huge, negative),
-preemption bursts and cancels; every goal must end, nothing may be NaN, and every
-sequence ends with an open that must open (objects taken away and the lift up).
+soak: goals (hard close, open, position, release), lifts up and down onto the object,
+calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
+huge, negative and random positions and efforts, raw goals with empty ids and
+wall-clock stamps, preemption bursts, cancels of unknown ids, overlapping
+calibrations; every few goals an open that must open. Both print the node's
+resident memory growth (VmRSS after a warm-up and at the end), the joint_states
+rate (per wall and per sim second), goal outcomes, hung goals (no result within
+30 s wall) and NaN joint states.
 """
 import argparse
 import collections
 import math
+import os
 import random
-import resource
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
 import time
 
-from sake_sim.gripper import command as C
-from sake_sim.gripper import params as P
-from sake_sim.gripper.driver import Goal
-from sake_sim.scenes import objects
-from sake_sim.simulation import Simulation
-
-ODD = [math.nan, math.inf, -math.inf, 1e300, -1e300, -5.0, 250.0, 0.0, 100.0]
+HUNG = 30.0  # s wall: a goal without a result by then counts as hung
+ODD = [math.nan, math.inf, -math.inf, 1e300, -1e300, -5.0, 250.0, 0.0, 100.0, 50.0]
+STATE = {0: "PENDING", 1: "ACTIVE", 2: "PREEMPTED", 3: "SUCCEEDED", 4: "ABORTED",
+         5: "REJECTED", 6: "PREEMPTING", 7: "RECALLING", 8: "RECALLED", 9: "LOST"}
 
 
-def rss_mb():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
-def make(engine, interface, obj):
-    return Simulation({"main": [1]}, engine=engine, scene=objects.scene_for(obj),
-                      interface=interface, calibration_duration=1.0)
-
-
-def random_goal(rng, interface, odd):
-    pick = (lambda: rng.choice(ODD)) if odd else (lambda: rng.uniform(0.0, 100.0))
-    position, effort = pick(), rng.choice([pick(), 100.0, 50.0, 0.0])
-    if interface == "noetic":
-        position = P.NOETIC_OPEN + (P.NOETIC_CLOSED - P.NOETIC_OPEN) * (1.0 - position / 100.0) \
-            if math.isfinite(position) else position
-        return Goal.from_noetic(position, effort / 100.0 if math.isfinite(effort) else effort)
-    return Goal.from_percent(position, effort)
-
-
-def follow(sim, ticket, seconds):
-    steps = 0
-    for _ in range(int(round(seconds / sim.period))):
-        if ticket.done.is_set():
-            break
-        sim.step()
-        steps += 1
-    return steps
-
-
-def action(sim, g, rng, interface, outcomes, odd):
-    """One random action; returns the control steps it ran."""
-    a = rng.random()
-    if a < 0.6:
-        try:
-            goal = random_goal(rng, interface, odd)
-        except C.BadCommand:
-            outcomes["rejected"] += 1
-            return 0
-        ticket = g.start(goal)
-        steps = follow(sim, ticket, rng.choice([0.02, 0.3, 1.0, 6.5]))
-        if ticket.done.is_set():
-            outcomes[ticket.report.outcome.value] += 1
-        else:
-            outcomes["preempted by the next action"] += 1
-        return steps
-    if a < 0.7:
-        g.cancel()
-        return 0
-    if a < 0.85:
-        with g.lock:
-            g.controller.lift_to(rng.choice([0.0, 0.5, -0.1, -0.5, rng.uniform(-0.5, 0.5)]))
-        n = int(rng.choice([0.5, 3.0]) / sim.period)
-        for _ in range(n):
-            sim.step()
-        return n
-    g.calibrate()
-    n = int(rng.choice([0.3, 2.5]) / sim.period)
-    for _ in range(n):
-        sim.step()
-    return n
-
-
-def must_open(sim, g, interface):
-    goal = Goal.from_noetic(P.NOETIC_OPEN, 1.0) if interface == "noetic" else \
-        Goal.from_percent(100.0, 100.0)
-    ticket = g.start(goal)
-    follow(sim, ticket, 6.5)
-    b = g.backend
-    for o in b.scene.objects:
-        b.set_object_pose(o.name, (2.0, 2.0, 0.5))
-    with g.lock:
-        g.controller.lift_to(P.LIFT_UPPER)
-    for _ in range(int(6.0 / sim.period)):
-        sim.step()
-    return ticket.done.is_set(), max(b.joint_positions()) < 0.1
+def rss_kb(pid):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return 0
 
 
 def main():
@@ -109,44 +52,193 @@ def main():
     ap.add_argument("--engine", default="bullet")
     ap.add_argument("--interface", default="driver", choices=["driver", "noetic"])
     ap.add_argument("--object", default="soup_can")
-    ap.add_argument("--minutes", type=float, default=1.0)
+    ap.add_argument("--minutes", type=float, default=2.0)
     ap.add_argument("--goals", type=int, default=1000)
-    ap.add_argument("--sequence", type=int, default=20, help="fuzz: actions before an open")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
+               ROS_HOME=tempfile.mkdtemp(prefix="sake_soak_"))
+    os.environ.update(env)
+    sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
+                            "engine:=" + a.engine, "interface:=" + a.interface,
+                            "object:=" + a.object, "real_time_factor:=0",
+                            "calibrate_on_start:=false", "calibration_duration:=1.0",
+                            "robot_state_publisher:=false"],
+                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                           start_new_session=True)
+    try:
+        return run(a)
+    finally:
+        sim.terminate()
+        sim.wait(timeout=60)
+
+
+def run(a):
+    import actionlib
+    import rosgraph
+    import rosnode
+    import rospy
+    from actionlib_msgs.msg import GoalID
+    from control_msgs.msg import (GripperCommand, GripperCommandAction,
+                                  GripperCommandActionGoal, GripperCommandGoal)
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+    from std_srvs.srv import Empty
+    from xmlrpc.client import ServerProxy
+
+    noetic = a.interface == "noetic"
+    action = ("/ezgripper_single_mount/ezgripper_controller/gripper_cmd" if noetic
+              else "/ezgripper/main")
+    js_topic = "/ezgripper_single_mount/joint_states" if noetic else "/joint_states"
+    node_name = "/ezgripper_controller" if noetic else "/ezgripper"
+    master = rosgraph.Master("/soak")
+    for _ in range(600):
+        try:
+            master.getPid()
+            if master.hasParam("/use_sim_time"):
+                break
+        except Exception:
+            pass
+        time.sleep(0.1)
+    rospy.init_node("soak", disable_signals=True)
+    client = actionlib.SimpleActionClient(action, GripperCommandAction)
+    assert client.wait_for_server(rospy.Duration(120)), "no action server"
+    pid = ServerProxy(rosnode.get_api_uri(master, node_name)).getPid("/soak")[2]
+    raw = rospy.Publisher(action + "/goal", GripperCommandActionGoal, queue_size=10)
+    cancel = rospy.Publisher(action + "/cancel", GoalID, queue_size=10)
+    lift = rospy.Publisher(action + "/lift", Float64, queue_size=1)
+    calibrate = rospy.ServiceProxy(action + "/calibrate", Empty)
+    js = {"n": 0, "nan": 0, "first": None, "last": None}
+
+    def on_js(msg):
+        js["n"] += 1
+        if not all(math.isfinite(x) for x in msg.position):
+            js["nan"] += 1
+        js["last"] = msg.header.stamp.to_sec()
+        if js["first"] is None:
+            js["first"] = js["last"]
+
+    rospy.Subscriber(js_topic, JointState, on_js, queue_size=1000)
     rng = random.Random(a.seed)
-    sim = make(a.engine, a.interface, a.object)
-    g = sim.grippers["main"]
-    outcomes = collections.Counter()
-    t0, mem0, steps, n_goals = time.monotonic(), rss_mb(), 0, 0
-    reopen = collections.Counter()
-    nan_states = 0
-    while True:
-        if a.mode == "soak" and time.monotonic() - t0 > 60.0 * a.minutes:
-            break
-        if a.mode == "fuzz" and n_goals >= a.goals:
-            break
-        for _ in range(a.sequence):
-            before = sum(outcomes.values())
-            steps += action(sim, g, rng, a.interface, outcomes, odd=(a.mode == "fuzz"))
-            n_goals += sum(outcomes.values()) - before
-            if not all(math.isfinite(x) for x in g.backend.joint_positions()):
-                nan_states += 1
-        ended, opened = must_open(sim, g, a.interface)
-        steps += int(12.5 / sim.period)
-        reopen["ended" if ended else "never ended"] += 1
+    outcomes, hung, reopen = collections.Counter(), 0, collections.Counter()
+
+    def to_msg(position, effort):
+        if noetic:  # percent-like draw -> interface B's radians and 0..1
+            if math.isfinite(position):
+                position = -1.5707 + (0.27 + 1.5707) * (1.0 - position / 100.0)
+            effort = effort / 100.0 if math.isfinite(effort) else effort
+        return GripperCommandGoal(command=GripperCommand(position=position, max_effort=effort))
+
+    def send(position, effort, wait=True):
+        nonlocal hung
+        client.send_goal(to_msg(position, effort))
+        if not wait:
+            return None
+        if not client.wait_for_result(rospy.Duration(HUNG)):
+            hung += 1
+            return None
+        state = client.get_state()
+        outcomes[STATE.get(state, state)] += 1
+        return client.get_result()
+
+    def must_open():
+        """Up clear of the object (closed fingers resting on its top cannot open: they
+        would sweep into it), then an open that must open. A goal superseded by a raw
+        goal still in flight (RECALLED/PREEMPTED: plain actionlib ordering) is resent."""
+        lift.publish(Float64(0.2))
+        time.sleep(1.5)
+        for _ in range(3):
+            result = send(100.0, 100.0)
+            if client.get_state() not in (2, 8):
+                break
+        opened = result is not None and (result.position < -1.4 if noetic
+                                         else result.position > 90.0)
         reopen["opened" if opened else "did not open"] += 1
-    wall = time.monotonic() - t0
-    print("%s %s/%s over %s: %.1f s wall, %.0f s sim, %d goals, %d control steps (%.0f /s)"
-          % (a.mode, a.engine, a.interface, a.object, wall, sim.time, n_goals, steps,
-             steps / wall))
-    print("  outcomes:", dict(outcomes))
-    print("  final opens:", dict(reopen), " divergences recovered:", len(g.faults),
-          " NaN joint states:", nan_states)
-    print("  max RSS: %.1f MB at start, %.1f MB at end (+%.2f %%)"
-          % (mem0, rss_mb(), 100.0 * (rss_mb() - mem0) / mem0))
-    sim.close()
+        if not opened:
+            print("  an open did not open: %s %s" % (STATE.get(client.get_state()), result))
+
+    send(100.0, 100.0)
+    time.sleep(5.0)  # warm-up before the first memory reading
+    rss0, wall0, n0, sim0 = rss_kb(pid), time.monotonic(), js["n"], js["last"] or 0.0
+    goals = 0
+    while True:
+        if a.mode == "soak" and time.monotonic() - wall0 > 60.0 * a.minutes:
+            break
+        if a.mode == "fuzz" and goals >= a.goals:
+            break
+        if a.mode == "soak":  # one pick-and-place-like cycle
+            send(100.0, 100.0)
+            send(0.0, 100.0)
+            lift.publish(Float64(0.1))
+            time.sleep(0.4)
+            send(50.0, 60.0)
+            lift.publish(Float64(0.0))
+            time.sleep(0.4)
+            send(100.0, 0.0)
+            goals += 4
+            if goals % 40 == 0:
+                calibrate()
+            if goals % 20 == 0:
+                send(0.0, 100.0, wait=False)
+                client.cancel_goal()
+                if client.wait_for_result(rospy.Duration(HUNG)):
+                    outcomes[STATE.get(client.get_state())] += 1
+                else:
+                    hung += 1
+                goals += 1
+                must_open()
+            continue
+        r = rng.random()
+        pick = (lambda: rng.choice(ODD)) if rng.random() < 0.5 else (lambda: rng.uniform(0, 100))
+        if r < 0.70:
+            send(pick(), pick(), wait=rng.random() < 0.8)
+            goals += 1
+        elif r < 0.78:  # a burst of preempting goals
+            for _ in range(rng.randint(2, 6)):
+                send(pick(), pick(), wait=False)
+                goals += 1
+            send(pick(), 100.0)
+            goals += 1
+        elif r < 0.84:  # raw goals: empty ids, wall-clock and zero stamps
+            msg = GripperCommandActionGoal()
+            msg.goal_id.id = rng.choice(["", "raw-%d" % goals])
+            msg.goal_id.stamp = rospy.Time.from_sec(rng.choice([0.0, 1.8e9, time.time()]))
+            msg.goal = to_msg(pick(), pick())
+            raw.publish(msg)
+            goals += 1
+        elif r < 0.90:
+            cancel.publish(GoalID(id=rng.choice(["", "nobody-%d" % goals])))
+            client.cancel_goal()
+        elif r < 0.95:
+            lift.publish(Float64(rng.choice([0.1, 0.0, -0.1, -0.5, 0.5, rng.uniform(-0.5, 0.5)])))
+            time.sleep(0.2)
+        else:  # two overlapping calibrations
+            done = []
+            ts = [threading.Thread(target=lambda: done.append(calibrate())) for _ in range(2)]
+            for t in ts:
+                t.start()
+                time.sleep(0.1)
+            for t in ts:
+                t.join(HUNG)
+            hung += 2 - len(done)
+        if goals % 25 == 0:
+            must_open()
+    must_open()
+    wall = time.monotonic() - wall0
+    rss1 = rss_kb(pid)
+    sim_s = (js["last"] or 0.0) - sim0
+    msgs = js["n"] - n0
+    print("%s %s/%s over %s: %.0f s wall, %.0f s sim, %d goals"
+          % (a.mode, a.engine, a.interface, a.object, wall, sim_s, goals))
+    print("  joint_states: %d msgs, %.0f per wall s, %.1f per sim s; NaN: %d"
+          % (msgs, msgs / wall, msgs / max(sim_s, 1e-9), js["nan"]))
+    print("  outcomes:", dict(outcomes), " hung:", hung, " final opens:", dict(reopen))
+    print("  node VmRSS: %.1f MB after warm-up, %.1f MB at the end (%+.2f %%)"
+          % (rss0 / 1024.0, rss1 / 1024.0, 100.0 * (rss1 - rss0) / rss0))
+    rospy.signal_shutdown("done")
+    return 0 if hung == 0 and js["nan"] == 0 and not reopen["did not open"] else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
