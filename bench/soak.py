@@ -161,7 +161,7 @@ def run(a):
     send(100.0, 100.0)
     time.sleep(5.0)  # warm-up before the first memory reading
     rss0, wall0, n0, sim0 = rss_kb(pid), time.monotonic(), js["n"], js["last"] or 0.0
-    goals = 0
+    goals = cycles = 0
     while True:
         if a.mode == "soak" and time.monotonic() - wall0 > 60.0 * a.minutes:
             break
@@ -177,9 +177,10 @@ def run(a):
             time.sleep(0.4)
             send(100.0, 0.0)
             goals += 4
-            if goals % 40 == 0:
+            cycles += 1
+            if cycles % 10 == 0:
                 calibrate()
-            if goals % 20 == 0:
+            if cycles % 5 == 0:
                 send(0.0, 100.0, wait=False)
                 client.cancel_goal()
                 if client.wait_for_result(rospy.Duration(HUNG)):
