@@ -101,7 +101,12 @@ def must_open(sim, g, interface):
         g.controller.lift_to(P.LIFT_UPPER)
     for _ in range(int(6.0 / sim.period)):
         sim.step()
-    return ticket.done.is_set(), max(b.joint_positions()) < 0.1
+    opened = max(b.joint_positions()) < 0.1
+    if not opened:
+        print("  not open: q=%s targets=%s report=%s" % (
+            tuple(round(x, 3) for x in b.joint_positions()),
+            tuple(round(x, 3) for x in g.controller.targets), ticket.report))
+    return ticket.done.is_set(), opened
 
 
 def main():

@@ -109,13 +109,14 @@ def run(a):
     cancel = rospy.Publisher(action + "/cancel", GoalID, queue_size=10)
     lift = rospy.Publisher(action + "/lift", Float64, queue_size=1)
     calibrate = rospy.ServiceProxy(action + "/calibrate", Empty)
-    js = {"n": 0, "nan": 0, "first": None, "last": None}
+    js = {"n": 0, "nan": 0, "first": None, "last": None, "q": None}
 
     def on_js(msg):
         js["n"] += 1
         if not all(math.isfinite(x) for x in msg.position):
             js["nan"] += 1
         js["last"] = msg.header.stamp.to_sec()
+        js["q"] = msg.position
         if js["first"] is None:
             js["first"] = js["last"]
 
@@ -152,11 +153,15 @@ def run(a):
             result = send(100.0, 100.0)
             if client.get_state() not in (2, 8):
                 break
-        opened = result is not None and (result.position < -1.4 if noetic
-                                         else result.position > 90.0)
+        # Interface A ends a goal when two polls match, which a finger pausing while its
+        # tip hands the opening to its base can satisfy: judge by the joints after it.
+        time.sleep(1.0)
+        q = js["q"]
+        opened = q is not None and (q[0] < -1.4 if noetic else max(q[:4]) < 0.1)
         reopen["opened" if opened else "did not open"] += 1
         if not opened:
-            print("  an open did not open: %s %s" % (STATE.get(client.get_state()), result))
+            print("  an open did not open: %s %s, joints %s"
+                  % (STATE.get(client.get_state()), result, q))
 
     send(100.0, 100.0)
     time.sleep(5.0)  # warm-up before the first memory reading
