@@ -67,6 +67,14 @@ class Backend(abc.ABC):
     def reset(self, seed=0):
         """Back to the scene's initial state, objects placed with ``seed``'s offsets."""
 
+    def restart(self):
+        """Back to the scene's initial state (seed 0) with the clock running on: a
+        recovery from a divergence must not send ROS time backwards. Both engines count
+        time in ``_steps``."""
+        steps = self._steps
+        self.reset(0)
+        self._steps = steps
+
     @abc.abstractmethod
     def step(self, n=1):
         """Advances ``n`` time steps holding every command; raises PhysicsError on divergence."""
@@ -138,6 +146,10 @@ class Backend(abc.ABC):
     def contacts(self):
         """Contacts between gripper links and objects (list of Contact)."""
 
+    @abc.abstractmethod
+    def floor_contacts(self):
+        """Contacts between gripper links and the floor (list of Contact, object "floor")."""
+
     def set_lift(self, height, velocity=0.0):
         """Target of the lift axis, m above its start, and its speed there (feed-forward),
         m/s. The lift's velocity motor tracks it (lift_velocity)."""
@@ -166,6 +178,10 @@ class Backend(abc.ABC):
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         """Teleports an object (at rest)."""
 
+    @abc.abstractmethod
+    def object_velocity(self, name):
+        """World linear (m/s) and angular (rad/s) velocity of an object, two 3-tuples."""
+
     # --- helpers shared by the engines ------------------------------------
     def check_finite(self, positions, velocities):
         """Raises PhysicsError on NaN, infinities or exploding joint speeds (every step)."""
@@ -177,3 +193,20 @@ class Backend(abc.ABC):
                 and min(velocities) >= -limit):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
                                % (self.name, self.time, positions, velocities))
+
+
+    def check_objects(self):
+        """Raises PhysicsError when an object's pose or speed is not finite, it left the
+        world (OBJECT_WORLD_BOUND) or it moves faster than OBJECT_DIVERGENCE_SPEED (every
+        step, as the joints): a thrown or vanished object is a divergence, not silence."""
+        bound, v_max, w_max = P.OBJECT_WORLD_BOUND, P.OBJECT_DIVERGENCE_SPEED, \
+            P.OBJECT_DIVERGENCE_SPIN
+        for spec in self.scene.objects:
+            (x, y, z), quat = self.object_pose(spec.name)
+            v, w = self.object_velocity(spec.name)
+            total = x + y + z + sum(quat) + sum(v) + sum(w)
+            if not (-_HUGE < total < _HUGE and abs(x) < bound and abs(y) < bound
+                    and -bound < z < bound and v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v_max * v_max
+                    and w[0] * w[0] + w[1] * w[1] + w[2] * w[2] < w_max * w_max):
+                raise PhysicsError("%s diverged at t=%.3f s: object %r at %s moving %s m/s, %s rad/s"
+                                   % (self.name, self.time, spec.name, (x, y, z), v, w))

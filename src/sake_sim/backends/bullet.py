@@ -146,7 +146,19 @@ class BulletBackend(Backend):
             else:
                 raise ValueError("unknown shape %r" % spec.shape)
             body = p.createMultiBody(0.0 if spec.fixed else spec.mass, col, vis)  # 0: static
-        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION)
+        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
+                         rollingFriction=P.OBJECT_ROLLING_FRICTION,
+                         spinningFriction=P.OBJECT_SPINNING_FRICTION)
+        info = p.getDynamicsInfo(body, -1)
+        if info[0] > 0.0:
+            # The exact MLCP solver all but ignores rolling friction (a rolling can lost a
+            # third of its speed in 20 s, against a stop in 4 s with sequential impulses),
+            # so the rolling resistance is also an angular damping, as in the DART backend:
+            # the torque of the weight's rolling resistance at OBJECT_ROLLING_REFERENCE_SPIN.
+            # pybullet's damping scales the spin by (1 - d) per second: d = 1 - exp(-c / I).
+            c = P.OBJECT_ROLLING_FRICTION * info[0] * -P.GRAVITY / P.OBJECT_ROLLING_REFERENCE_SPIN
+            inertia = sum(info[2]) / 3.0
+            p.changeDynamics(body, -1, angularDamping=1.0 - math.exp(-c / inertia))
         return body
 
     def reset(self, seed=0):
@@ -200,6 +212,8 @@ class BulletBackend(Backend):
         self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
+        if self._objects:
+            self.check_objects()
 
     def _read_state(self):
         s = pybullet.getJointStates(self._gripper, self._state_joints,
@@ -263,6 +277,11 @@ class BulletBackend(Backend):
                                    max(-c[8], 0.0), n * c[9]))  # n: see _read_state
         return out
 
+    def floor_contacts(self):
+        return [Contact(self._link_names.get(c[3], str(c[3])), "floor", c[6], c[7],
+                        max(-c[8], 0.0), c[9])
+                for c in self._p.getContactPoints(self._gripper, self._floor)]
+
     def lift_position(self):
         return self._lift_q
 
@@ -288,6 +307,9 @@ class BulletBackend(Backend):
                                                                *self._inertial[body])
         self._p.resetBasePositionAndOrientation(body, position, orientation)
         self._p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
+
+    def object_velocity(self, name):
+        return self._p.getBaseVelocity(self._objects[name])
 
     # Bullet-only extras used by the picture tools.
     @property

@@ -262,6 +262,12 @@ class DartBackend(Backend):
         self._add_shape(bn, shape, P.OBJECT_FRICTION, spec.rgba)
         inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
         bn.setInertia(inertia)
+        # No rolling resistance in DART: damp the free joint's rotation (its DOFs 0-2)
+        # to the same torque at OBJECT_ROLLING_REFERENCE_SPIN (params).
+        damping = P.OBJECT_ROLLING_FRICTION * m * -P.GRAVITY / P.OBJECT_ROLLING_REFERENCE_SPIN
+        joint = bn.getParentJoint()
+        for i in range(3):
+            joint.setDampingCoefficient(i, damping)
         self._world.addSkeleton(sk)
         return sk
 
@@ -317,6 +323,8 @@ class DartBackend(Backend):
         self._steps += n
         self._read_state()
         self.check_finite(self._q, self._qd)
+        if self._objects:
+            self.check_objects()
 
     def _update_stops(self, velocities):
         """Lifts the stop of a joint whose motor drives it off that stop (DART would skip
@@ -404,6 +412,21 @@ class DartBackend(Backend):
                                    float(c.penetrationDepth), abs(float(c.force @ c.normal))))
         return out
 
+    def floor_contacts(self):
+        out = []
+        gripper_links = set(names.GRIPPER_LINKS)
+        for c in self._world.getLastCollisionResult().getContacts():
+            b1 = c.collisionObject1.getShapeFrame().asShapeNode().getBodyNodePtr()
+            b2 = c.collisionObject2.getShapeFrame().asShapeNode().getBodyNodePtr()
+            s1, s2 = b1.getSkeleton().getName(), b2.getSkeleton().getName()
+            if s1 == "floor" and b2.getName() in gripper_links:
+                b1, b2 = b2, b1
+            elif not (s2 == "floor" and b1.getName() in gripper_links):
+                continue
+            out.append(Contact(b1.getName(), "floor", tuple(float(x) for x in c.point),
+                               tuple(float(x) for x in c.normal), float(c.penetrationDepth), None))
+        return out
+
     def lift_position(self):
         return self._lift_q
 
@@ -415,6 +438,11 @@ class DartBackend(Backend):
     def object_pose(self, name):
         T = self._objects[name].getBodyNode(0).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
+
+    def object_velocity(self, name):
+        bn = self._objects[name].getBodyNode(0)
+        return (tuple(float(x) for x in bn.getLinearVelocity()),
+                tuple(float(x) for x in bn.getAngularVelocity()))
 
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         sk = self._objects[name]

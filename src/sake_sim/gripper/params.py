@@ -72,6 +72,20 @@ JOINT_DAMPING = 0.0
 FINGER_FRICTION = 1.0
 OBJECT_FRICTION = 0.8
 FLOOR_FRICTION = 0.6
+#: Rolling resistance of an object on the floor: the lever b of the resisting torque
+#: b * N, m. b = c r with the dimensionless coefficient c: Wikipedia "Rolling
+#: resistance" lists c = 0.001-0.002 for steel wheels on rails and 0.010-0.015 for car
+#: tyres on concrete. CHOSEN c = 0.01 (a tin can or ball on a table is neither rigid
+#: steel on steel nor a tyre) on the soup can's radius (33 mm): b = 0.33 mm. Without
+#: it, a knocked-over can rolled 57-105 m on Bullet (issue 13).
+OBJECT_ROLLING_FRICTION = 0.01 * 0.033
+#: Spinning (torsional) resistance about the contact normal, m. CHOSEN: the same lever.
+OBJECT_SPINNING_FRICTION = OBJECT_ROLLING_FRICTION
+#: DART has no rolling resistance (dartpy 6.20's DynamicsAspect offers friction,
+#: restitution and slip only): an object's free joint gets a rotational damping that
+#: gives the same torque as the rolling resistance of its weight at this spin, rad/s.
+#: CHOSEN: a can rolling at ~3 cm/s, where Bullet's rolling friction stops it.
+OBJECT_ROLLING_REFERENCE_SPIN = 1.0
 
 # --------------------------------------------------------------------------
 # Proximity sensors (PAPER II-B.2 and II-D: they fire slightly before touch)
@@ -256,8 +270,25 @@ LIFT_LOWER = -0.5
 LIFT_UPPER = 0.5
 LIFT_FORCE = 200.0  # N
 LIFT_SPEED = 0.2  # m/s
+#: A lift lagging its reference by more than this is blocked and stops there, m.
+#: CHOSEN: the lift servo (feed-forward + POSITION_SERVO_TIME_CONSTANT) tracks a free
+#: move within ~0.1 mm, and the palm or closed fingers landing on an object build
+#: this lag within a few control periods (2 cm at LIFT_SPEED is 0.1 s).
+LIFT_STALL_LAG = 0.005
+#: ... or, moving down, presses a gripper link this deep into an object, m. CHOSEN:
+#: a few times a held grasp's penetration (< 1 mm on both engines, see the comparison),
+#: so a grasp being lowered onto the floor does not stop the lift; DART's lift never lags.
+LIFT_STALL_PENETRATION = 0.003
 #: Gap between the palm's front face and the top of the object the gripper is
 #: placed over (lift = 0), m. CHOSEN: close, but not touching.
 PALM_CLEARANCE = 0.005
 #: Joint speeds above this are taken as divergence, rad/s. CHOSEN (~30x the limit).
 DIVERGENCE_VELOCITY = 100.0
+#: An object faster than this is taken as divergence, m/s; spinning faster, rad/s.
+#: CHOSEN: the gripper moves it at < 1 m/s (LIFT_SPEED, a fingertip at the joint
+#: limit), a dropped object reaches ~3 m/s from the lift's top; DART threw one at 888 m/s.
+OBJECT_DIVERGENCE_SPEED = 20.0
+OBJECT_DIVERGENCE_SPIN = 500.0
+#: An object this far from the world's origin (any axis) has left the world, m.
+#: CHOSEN: DART's floor is 10 m square; a knocked-over can rolls a few decimetres.
+OBJECT_WORLD_BOUND = 5.0

@@ -11,6 +11,7 @@ import os
 import random
 
 from sake_sim.gripper import params as P
+from sake_sim.scenes import validate
 from sake_sim.scenes.extent import urdf_extent
 
 #: Palm depth along its approach axis (palm x extent), m. HW.
@@ -142,6 +143,7 @@ def object_spec(name, base_dir=None):
         path = name if base_dir is None else os.path.join(base_dir, name)
         if not os.path.isfile(path):
             raise ValueError("object file %s does not exist" % path)
+        validate.check_urdf(path)  # a bad field is named before the extent is computed
         spec = ObjectSpec(os.path.basename(path)[:-5], "urdf", urdf=os.path.abspath(path))
         spec.extent  # noqa: B018 -- parse now: a broken file is an error before anything starts
         return spec
@@ -161,3 +163,8 @@ def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE, yaw_noi
     return Scene([object_spec(name)], position_noise, palm_clearance=palm_clearance,
                  yaw_noise=yaw_noise)
 
+
+def lowest_lift(scene):
+    """Lift height (m, negative: down) at which the palm's face reaches the floor: the
+    scene's mount height is the world z of the lift's zero, the face is PALM_DEPTH below it."""
+    return PALM_DEPTH - scene.mount_height

@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""Soak and goal fuzz of the simulator through ROS (issue 13): its own master and
+roslaunch on loopback, unpaced (real_time_factor:=0), real actionlib clients.
+
+    python bench/soak.py soak --minutes 16 --engine bullet --interface driver
+    python bench/soak.py fuzz --goals 10000 --engine dart --interface noetic
+
+soak: goals (hard close, open, position, release), lifts up and down onto the object,
+calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
+huge, negative and random positions and efforts, raw goals with empty ids and
+wall-clock stamps, preemption bursts, cancels of unknown ids, overlapping
+calibrations; every few goals an open that must open. Both print the node's
+resident memory growth (VmRSS after a warm-up and at the end), the joint_states
+rate (per wall and per sim second), goal outcomes, hung goals (no result within
+30 s wall) and NaN joint states.
+"""
+import argparse
+import collections
+import math
+import os
+import random
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+HUNG = 30.0  # s wall: a goal without a result by then counts as hung
+ODD = [math.nan, math.inf, -math.inf, 1e300, -1e300, -5.0, 250.0, 0.0, 100.0, 50.0]
+STATE = {0: "PENDING", 1: "ACTIVE", 2: "PREEMPTED", 3: "SUCCEEDED", 4: "ABORTED",
+         5: "REJECTED", 6: "PREEMPTING", 7: "RECALLING", 8: "RECALLED", 9: "LOST"}
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def rss_kb(pid):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("mode", choices=["soak", "fuzz"])
+    ap.add_argument("--engine", default="bullet")
+    ap.add_argument("--interface", default="driver", choices=["driver", "noetic"])
+    ap.add_argument("--object", default="soup_can")
+    ap.add_argument("--minutes", type=float, default=2.0)
+    ap.add_argument("--goals", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=1)
+    a = ap.parse_args()
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
+               ROS_HOME=tempfile.mkdtemp(prefix="sake_soak_"))
+    os.environ.update(env)
+    sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
+                            "engine:=" + a.engine, "interface:=" + a.interface,
+                            "object:=" + a.object, "real_time_factor:=0",
+                            "calibrate_on_start:=false", "calibration_duration:=1.0",
+                            "robot_state_publisher:=false"],
+                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                           start_new_session=True)
+    try:
+        return run(a)
+    finally:
+        sim.terminate()
+        sim.wait(timeout=60)
+
+
+def run(a):
+    import actionlib
+    import rosgraph
+    import rosnode
+    import rospy
+    from actionlib_msgs.msg import GoalID
+    from control_msgs.msg import (GripperCommand, GripperCommandAction,
+                                  GripperCommandActionGoal, GripperCommandGoal)
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+    from std_srvs.srv import Empty
+    from xmlrpc.client import ServerProxy
+
+    noetic = a.interface == "noetic"
+    action = ("/ezgripper_single_mount/ezgripper_controller/gripper_cmd" if noetic
+              else "/ezgripper/main")
+    js_topic = "/ezgripper_single_mount/joint_states" if noetic else "/joint_states"
+    node_name = "/ezgripper_controller" if noetic else "/ezgripper"
+    master = rosgraph.Master("/soak")
+    for _ in range(600):
+        try:
+            master.getPid()
+            if master.hasParam("/use_sim_time"):
+                break
+        except Exception:
+            pass
+        time.sleep(0.1)
+    rospy.init_node("soak", disable_signals=True)
+    client = actionlib.SimpleActionClient(action, GripperCommandAction)
+    assert client.wait_for_server(rospy.Duration(120)), "no action server"
+    pid = ServerProxy(rosnode.get_api_uri(master, node_name)).getPid("/soak")[2]
+    raw = rospy.Publisher(action + "/goal", GripperCommandActionGoal, queue_size=10)
+    cancel = rospy.Publisher(action + "/cancel", GoalID, queue_size=10)
+    lift = rospy.Publisher(action + "/lift", Float64, queue_size=1)
+    calibrate = rospy.ServiceProxy(action + "/calibrate", Empty)
+    js = {"n": 0, "nan": 0, "first": None, "last": None, "q": None}
+
+    def on_js(msg):
+        js["n"] += 1
+        if not all(math.isfinite(x) for x in msg.position):
+            js["nan"] += 1
+        js["last"] = msg.header.stamp.to_sec()
+        js["q"] = msg.position
+        if js["first"] is None:
+            js["first"] = js["last"]
+
+    rospy.Subscriber(js_topic, JointState, on_js, queue_size=1000)
+    rng = random.Random(a.seed)
+    outcomes, hung, reopen = collections.Counter(), 0, collections.Counter()
+
+    def to_msg(position, effort):
+        if noetic:  # percent-like draw -> interface B's radians and 0..1
+            if math.isfinite(position):
+                position = -1.5707 + (0.27 + 1.5707) * (1.0 - position / 100.0)
+            effort = effort / 100.0 if math.isfinite(effort) else effort
+        return GripperCommandGoal(command=GripperCommand(position=position, max_effort=effort))
+
+    def send(position, effort, wait=True):
+        nonlocal hung
+        client.send_goal(to_msg(position, effort))
+        if not wait:
+            return None
+        if not client.wait_for_result(rospy.Duration(HUNG)):
+            hung += 1
+            return None
+        state = client.get_state()
+        outcomes[STATE.get(state, state)] += 1
+        return client.get_result()
+
+    def must_open():
+        """Up clear of the object (closed fingers resting on its top cannot open: they
+        would sweep into it), then an open that must open. A goal superseded by a raw
+        goal still in flight (RECALLED/PREEMPTED: plain actionlib ordering) is resent."""
+        lift.publish(Float64(0.2))
+        time.sleep(1.5)
+        for _ in range(3):
+            result = send(100.0, 100.0)
+            if client.get_state() not in (2, 8):
+                break
+        # Interface A ends a goal when two polls match, which a finger pausing while its
+        # tip hands the opening to its base can satisfy: judge by the joints after it.
+        time.sleep(1.0)
+        q = js["q"]
+        opened = q is not None and (q[0] < -1.4 if noetic else max(q[:4]) < 0.1)
+        reopen["opened" if opened else "did not open"] += 1
+        if not opened:
+            print("  an open did not open: %s %s, joints %s"
+                  % (STATE.get(client.get_state()), result, q))
+
+    send(100.0, 100.0)
+    time.sleep(5.0)  # warm-up before the first memory reading
+    rss0, wall0, n0, sim0 = rss_kb(pid), time.monotonic(), js["n"], js["last"] or 0.0
+    goals = cycles = 0
+    while True:
+        if a.mode == "soak" and time.monotonic() - wall0 > 60.0 * a.minutes:
+            break
+        if a.mode == "fuzz" and goals >= a.goals:
+            break
+        if a.mode == "soak":  # one pick-and-place-like cycle
+            send(100.0, 100.0)
+            send(0.0, 100.0)
+            lift.publish(Float64(0.1))
+            time.sleep(0.4)
+            send(50.0, 60.0)
+            lift.publish(Float64(0.0))
+            time.sleep(0.4)
+            send(100.0, 0.0)
+            goals += 4
+            cycles += 1
+            if cycles % 10 == 0:
+                calibrate()
+            if cycles % 5 == 0:
+                send(0.0, 100.0, wait=False)
+                client.cancel_goal()
+                if client.wait_for_result(rospy.Duration(HUNG)):
+                    outcomes[STATE.get(client.get_state())] += 1
+                else:
+                    hung += 1
+                goals += 1
+                must_open()
+            continue
+        r = rng.random()
+        pick = (lambda: rng.choice(ODD)) if rng.random() < 0.5 else (lambda: rng.uniform(0, 100))
+        if r < 0.70:
+            send(pick(), pick(), wait=rng.random() < 0.8)
+            goals += 1
+        elif r < 0.78:  # a burst of preempting goals
+            for _ in range(rng.randint(2, 6)):
+                send(pick(), pick(), wait=False)
+                goals += 1
+            send(pick(), 100.0)
+            goals += 1
+        elif r < 0.84:  # raw goals: empty ids, wall-clock and zero stamps
+            msg = GripperCommandActionGoal()
+            msg.goal_id.id = rng.choice(["", "raw-%d" % goals])
+            msg.goal_id.stamp = rospy.Time.from_sec(rng.choice([0.0, 1.8e9, time.time()]))
+            msg.goal = to_msg(pick(), pick())
+            raw.publish(msg)
+            goals += 1
+        elif r < 0.90:
+            cancel.publish(GoalID(id=rng.choice(["", "nobody-%d" % goals])))
+            client.cancel_goal()
+        elif r < 0.95:
+            lift.publish(Float64(rng.choice([0.1, 0.0, -0.1, -0.5, 0.5, rng.uniform(-0.5, 0.5)])))
+            time.sleep(0.2)
+        else:  # two overlapping calibrations
+            done = []
+            ts = [threading.Thread(target=lambda: done.append(calibrate())) for _ in range(2)]
+            for t in ts:
+                t.start()
+                time.sleep(0.1)
+            for t in ts:
+                t.join(HUNG)
+            hung += 2 - len(done)
+        if goals % 25 == 0:
+            must_open()
+    must_open()
+    wall = time.monotonic() - wall0
+    rss1 = rss_kb(pid)
+    sim_s = (js["last"] or 0.0) - sim0
+    msgs = js["n"] - n0
+    print("%s %s/%s over %s: %.0f s wall, %.0f s sim, %d goals"
+          % (a.mode, a.engine, a.interface, a.object, wall, sim_s, goals))
+    print("  joint_states: %d msgs, %.0f per wall s, %.1f per sim s; NaN: %d"
+          % (msgs, msgs / wall, msgs / max(sim_s, 1e-9), js["nan"]))
+    print("  outcomes:", dict(outcomes), " hung:", hung, " final opens:", dict(reopen))
+    print("  node VmRSS: %.1f MB after warm-up, %.1f MB at the end (%+.2f %%)"
+          % (rss0 / 1024.0, rss1 / 1024.0, 100.0 * (rss1 - rss0) / rss0))
+    rospy.signal_shutdown("done")
+    return 0 if hung == 0 and js["nan"] == 0 and not reopen["did not open"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
