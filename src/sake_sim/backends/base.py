@@ -178,6 +178,12 @@ class Backend(abc.ABC):
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
         """Teleports an object (at rest)."""
 
+    def _object_motion(self, name):
+        """(world position, linear velocity, angular velocity) of an object for the check
+        of every step; an engine may give the velocities in a cheaper frame (only their
+        norms are checked)."""
+        return (self.object_pose(name)[0],) + tuple(self.object_velocity(name))
+
     @abc.abstractmethod
     def object_velocity(self, name):
         """World linear (m/s) and angular (rad/s) velocity of an object, two 3-tuples."""
@@ -202,9 +208,8 @@ class Backend(abc.ABC):
         bound, v_max, w_max = P.OBJECT_WORLD_BOUND, P.OBJECT_DIVERGENCE_SPEED, \
             P.OBJECT_DIVERGENCE_SPIN
         for spec in self.scene.objects:
-            (x, y, z), quat = self.object_pose(spec.name)
-            v, w = self.object_velocity(spec.name)
-            total = x + y + z + sum(quat) + sum(v) + sum(w)
+            (x, y, z), v, w = self._object_motion(spec.name)
+            total = x + y + z + sum(v) + sum(w)
             if not (-_HUGE < total < _HUGE and abs(x) < bound and abs(y) < bound
                     and -bound < z < bound and v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v_max * v_max
                     and w[0] * w[0] + w[1] * w[1] + w[2] * w[2] < w_max * w_max):

@@ -356,8 +356,10 @@ class DartBackend(Backend):
         return self._qd
 
     def joint_efforts(self):
+        # One call for every DOF's constraint impulse (four joint calls cost ~4x more).
         dt = self.timestep
-        return tuple(float(j.getConstraintImpulse(0)) / dt for j in self._finger_joints)
+        return tuple(i / dt for i in self._pick_fingers(
+            self._gripper.getJointConstraintImpulses().tolist()))
 
     def set_joint_torques(self, torques):
         self._torques = list(torques)
@@ -438,6 +440,16 @@ class DartBackend(Backend):
     def object_pose(self, name):
         T = self._objects[name].getBodyNode(0).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
+
+    def _object_motion(self, name):
+        # A free joint's state in two calls (~4x cheaper than transforms and world
+        # velocities): positions (rotation vector, world translation), velocities
+        # (angular, linear) in the body's frame, whose norms are what the check needs.
+        sk = self._objects[name]
+        q, v = sk.getPositions().tolist(), sk.getVelocities().tolist()
+        if len(q) != 6:  # a welded (fixed) object
+            return super()._object_motion(name)
+        return q[3:6], v[3:6], v[0:3]
 
     def object_velocity(self, name):
         bn = self._objects[name].getBodyNode(0)
