@@ -3,6 +3,9 @@ import os
 import subprocess
 
 from rosenv import ROOT, ros_env
+import pytest
+
+pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
 
 
 def test_catkin_make_builds_and_the_devel_space_works(tmp_path):

@@ -7,6 +7,8 @@ import pytest
 
 from rosenv import ROOT, free_port, ros_env
 
+pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
+
 
 def launch(*args, timeout=60):
     port = free_port()

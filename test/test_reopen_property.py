@@ -19,6 +19,8 @@ from sake_sim.gripper.driver import Goal
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
 
+pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
+
 #: A joint below this is open, rad (the springs and the motor hold it on its stop).
 OPEN = 0.1
 #: Longest a goal is followed before the next action, s (interface A's 5 s rule + margin).

@@ -7,6 +7,8 @@ import pytest
 
 from rosenv import ROOT, ros_env
 
+pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
+
 TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "*.test")))
 
 
