@@ -230,7 +230,7 @@ class GripperController:
         return sum(route * -spring_torque(qj, rate)
                    for route, qj, rate in zip(self._routes, q, springs.RATES)) / k
 
-    def _on_new_setpoint(self, sp, t, q, tendon):
+    def _on_new_setpoint(self, sp, t, q, closure):
         if sp.mode == Mode.RELEASED:
             self._active = False
             self._move = None
@@ -248,7 +248,7 @@ class GripperController:
         self._move = move
         # The real servo's position is the tendon's: a new move starts from where the
         # fingers are, not from where a blocked reference had run ahead to.
-        self.reference.hold(tendon, t)
+        self.reference.hold(closure, t)
         self.reference.retarget(sp.closure, t, max_speed=reference_speed(sp.torque))
 
     def _step_lift(self, t):

@@ -180,7 +180,7 @@ GEAR_RELEASE_PERIODS = 10
 #: gripper fully, in a few tenths of a second.
 SERVO_BACKDRIVE_FRICTION = 0.02
 #: Fastest a finger joint can turn, rad/s: the tip (the smaller pulley) alone at the
-#: servo's no-load speed (~7.7). SAKE's URDF gives 3.67 (HW), which its 63 rpm servo
+#: servo's no-load speed (~7.7). SAKE's URDF gives SAKE_URDF_VELOCITY_LIMIT, which its 63 rpm servo
 #: exceeds on every joint through this tendon; the URDF carries this value instead.
 JOINT_VELOCITY_LIMIT = SERVO_NO_LOAD_SPEED / SERVO_TURN_PER_CLOSURE * (
     0.5 * (BASE_PULLEY_RADIUS + TIP_PULLEY_RADIUS) / TIP_PULLEY_RADIUS)
@@ -197,9 +197,6 @@ JOINT_VELOCITY_LIMIT = SERVO_NO_LOAD_SPEED / SERVO_TURN_PER_CLOSURE * (
 #: reaches its speed within one 1 ms step, which is why it is modelled as a velocity
 #: source with a torque limit, solved implicitly by the engine (servo.py).
 FINGER_MIN_INERTIA = 7.3e-6
-#: The motor's back-EMF damping on the closure coordinate, N m s/rad of closure
-#: (shaft damping carried through the transmission: ~0.89).
-CLOSURE_MOTOR_DAMPING = SERVO_MOTOR_DAMPING * SERVO_TURN_PER_CLOSURE ** 2
 #: Gains, CHOSEN. The motor turns the law's tau into closure speed tau / (b k) (k =
 #: SERVO_TURN_PER_CLOSURE), so the loop's rate is KP / (b k) (~45 /s, as the
 #: Dynamixel-class loop of the previous model) and a control period T is stable
