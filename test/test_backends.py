@@ -223,6 +223,12 @@ def test_divergence_raises_a_typed_error(engine):
     with pytest.raises(PhysicsError):
         b.check_finite((0.0,) * 4, (0.0, 0.0, math.nan, 0.0))  # max() would miss it
     b.check_finite((0.0,) * 4, (0.0, -0.5 * P.DIVERGENCE_VELOCITY, 0.0, 0.0))  # fine
+    folded = P.JOINT_UPPER + P.JOINT_STOP_VIOLATION + 0.01  # a tip folded past its stop
+    with pytest.raises(PhysicsError):
+        b.check_finite((0.0, 0.0, 0.0, folded), (0.0,) * 4)
+    with pytest.raises(PhysicsError):
+        b.check_finite((P.JOINT_LOWER - P.JOINT_STOP_VIOLATION - 0.01, 0.0, 0.0, 0.0), (0.0,) * 4)
+    b.check_finite((P.JOINT_UPPER + 0.1, 0.0, P.JOINT_LOWER - 0.1, 0.0), (0.0,) * 4)  # slop
 
 
 def test_engine_position_servo_for_the_baseline(engine):

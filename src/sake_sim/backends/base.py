@@ -190,13 +190,16 @@ class Backend(abc.ABC):
 
     # --- helpers shared by the engines ------------------------------------
     def check_finite(self, positions, velocities):
-        """Raises PhysicsError on NaN, infinities or exploding joint speeds (every step)."""
+        """Raises PhysicsError on NaN, infinities, exploding joint speeds or a joint far
+        past its stop (every step): the state is not one the real gripper can be in."""
         total = sum(positions) + sum(velocities)
         limit = P.DIVERGENCE_VELOCITY
+        past = P.JOINT_STOP_VIOLATION
         # NaN fails every comparison (max() may step over one: the sum does not), and
         # an infinity makes the sum one.
         if not (-_HUGE < total < _HUGE and max(velocities) <= limit
-                and min(velocities) >= -limit):
+                and min(velocities) >= -limit and max(positions) < P.JOINT_UPPER + past
+                and min(positions) > P.JOINT_LOWER - past):
             raise PhysicsError("%s diverged at t=%.3f s: q=%s qd=%s"
                                % (self.name, self.time, positions, velocities))
 

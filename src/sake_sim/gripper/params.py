@@ -281,6 +281,11 @@ LIFT_STALL_PENETRATION = 0.003
 PALM_CLEARANCE = 0.005
 #: Joint speeds above this are taken as divergence, rad/s. CHOSEN (~30x the limit).
 DIVERGENCE_VELOCITY = 100.0
+#: A finger joint this far past a stop is taken as divergence (and the world reset),
+#: rad. CHOSEN: well above the stops' slop (< 0.25 rad seen when a lift crushed the
+#: fingers, before it stopped on what blocks it); a fuzzed Bullet run once left a tip
+#: folded 1 rad past its closed stop, where no open could bring it back.
+JOINT_STOP_VIOLATION = 0.5
 #: An object faster than this is taken as divergence, m/s; spinning faster, rad/s.
 #: CHOSEN: the gripper moves it at < 1 m/s (LIFT_SPEED, a fingertip at the joint
 #: limit), a dropped object reaches ~3 m/s from the lift's top; DART threw one at 888 m/s.
