@@ -27,7 +27,6 @@ same motors (Backend.set_position_targets).
 """
 import math
 
-from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper import springs, tendon
 from sake_sim.gripper.springs import spring_torque
@@ -116,7 +115,7 @@ class GripperController:
     @property
     def tendon(self):
         """The closure the servo reads, rad."""
-        return C.tendon_closure(self.backend.joint_positions())
+        return tendon.closure(self.backend.joint_positions())
 
     def sensors_read(self):
         """Indices (names.SENSORS) of the sensors Algorithm 1 reads in its next step,
@@ -138,16 +137,17 @@ class GripperController:
         t = b.time
         q = b.joint_positions()
         qd = b.joint_velocities()
+        closure = tendon.closure(q)  # what the servo's encoder reads
         ref = self.reference
         if self.driver.waiting:  # else there is no goal to finish
-            report = self.driver.update(t, C.tendon_closure(q), self.mean_torque(),
+            report = self.driver.update(t, closure, self.mean_torque(),
                                         ref.sample(t)[0], ref.finished(t))
             if report is not None:
                 self.reports.append(report)
         sp = self.driver.setpoint
         if sp.version != self._version:
             self._version = sp.version
-            self._on_new_setpoint(sp, t, q, C.tendon_closure(q))
+            self._on_new_setpoint(sp, t, q, closure)
         # The servo's command holds for the whole period: aim at the reference's middle.
         new_pos, vel, acc = ref.sample(t + 0.5 * self.period)
         # The sensors sample at their own rate, and at once when Algorithm 1 starts
@@ -173,15 +173,14 @@ class GripperController:
             self.torques = tendon.joint_torques(sp.torque)
             b.set_position_targets(self.targets, self.torques)
         else:
-            self._algorithm1(sp, new_pos, vel, acc, q, qd)
+            self._algorithm1(sp, new_pos, vel, acc, q, qd, closure)
         b.step(self.substeps)
 
-    def _algorithm1(self, sp, new_pos, vel, acc, q, qd):
+    def _algorithm1(self, sp, new_pos, vel, acc, q, qd, closure):
         r = P.PROXIMITY_RANGE
         d = self.sensor_distances
         T = self.period
         # The one servo: its law on the tendon's closure, its motor, its gear train.
-        closure = tendon.closure(q)
         rate = tendon.closure_rate(qd)
         tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
                                  sp.torque, T)[0]
@@ -310,7 +309,7 @@ def reference_speed(torque):
     """Top speed of the servo's reference for a move at ``torque`` (N m), rad/s of
     closure: the motor's no-load speed at that PWM (a DC motor's no-load speed scales
     with its voltage, HW's 63 rpm at full PWM), carried to the closure. The springs'
-    load is small against it (the velocity-source motor model neglects it)."""
+    droop of the motor's speed (a few per cent) is left to the loop's P and I terms."""
     return max(motor_command(abs(torque))[0], MIN_REFERENCE_SPEED)
 
 
