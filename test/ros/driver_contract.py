@@ -167,6 +167,22 @@ class DriverContract(unittest.TestCase):
         # ~1 of 15 runs was the subscriber's backlog: up to 1 s of an unpaced sim's messages).
         self.assertLess(max(self.joints.fingers()), 0.05)
 
+    def test_11_the_node_is_its_own_clock(self):
+        """The node publishes /clock and does not subscribe to it (it sets its own time),
+        yet its own stamps are sim time: the action server's status tracks /clock."""
+        import rosgraph
+        from actionlib_msgs.msg import GoalStatusArray
+        pubs, subs, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+        sources = dict(pubs)["/clock"]
+        self.assertEqual(len(sources), 1, sources)
+        self.assertNotIn(sources[0], dict(subs)["/clock"])
+        self.assertIn(rospy.get_name(), dict(subs)["/clock"])
+        for _ in range(3):
+            status = rospy.wait_for_message(ACTION + "/status", GoalStatusArray, timeout=10)
+            now = rospy.wait_for_message("/clock", Clock, timeout=10).clock
+            self.assertGreater(status.header.stamp.to_sec(), 0.0)
+            self.assertLess(abs((now - status.header.stamp).to_sec()), 1.0)
+
 
 if __name__ == "__main__":
     rostest.rosrun("sake_sim", "driver_contract", DriverContract)

@@ -44,7 +44,8 @@ class ArmEndpoint:
                                              goal_cb=self.on_goal, cancel_cb=self.on_cancel,
                                              auto_start=False)
         self.guard = guard_class(types.SimpleNamespace(action_server=self.server), ACTION)
-        self.state = rospy.Publisher(STATE_TOPIC, JointTrajectoryControllerState, queue_size=10)
+        # queue_size=None: written at once on the physics thread (the node's /clock, see node.py)
+        self.state = rospy.Publisher(STATE_TOPIC, JointTrajectoryControllerState, queue_size=None)
         self._active = None  # (goal handle, JT.Execution)
         self._following = None  # the Mount the running goal drives
 

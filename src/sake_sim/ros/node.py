@@ -304,7 +304,13 @@ class SimNode:
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
             with open(build_urdf.description_urdf(model, mount)) as f:
                 rospy.set_param("robot_description", f.read())
-        self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
+        #: True when this node sets its own rospy time (own_clock): at every /clock message.
+        self.own_time = own_clock()
+        if self.own_time:
+            set_time(rospy.Time.from_sec(self.sim.time))
+        # queue_size=None: each message written at once on this thread (rospy's queued
+        # publisher hands every message to a writer thread: ~15 % of the unpaced speed).
+        self.clock = rospy.Publisher("/clock", Clock, queue_size=None)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         kind = NoeticEndpoint if self.interface == "noetic" else GripperEndpoint
         self.endpoints = [kind(g, bases[g.name]) for g in self.sim.grippers.values()]
@@ -317,10 +323,10 @@ class SimNode:
             self.arms = [arm_ros.ArmEndpoint(g, GoalGuard) for g in self.sim.grippers.values()]
         if self.interface == "noetic":
             self.joint_pubs = {ep.gripper.name: rospy.Publisher(
-                "/%s/joint_states" % self.ns[ep.gripper.name], JointState, queue_size=10)
+                "/%s/joint_states" % self.ns[ep.gripper.name], JointState, queue_size=None)
                 for ep in self.endpoints}
         else:
-            self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
+            self.joints = rospy.Publisher("joint_states", JointState, queue_size=None)
         self.several = len(self.endpoints) > 1
         self._stop = threading.Event()
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
@@ -414,6 +420,8 @@ class SimNode:
             if n % clock_every == 0 or n % js_every == 0:
                 stamp = rospy.Time.from_sec(self.sim.time)
                 try:
+                    if self.own_time:
+                        set_time(stamp)
                     self.clock.publish(Clock(clock=stamp))  # never a stamp ahead of /clock
                     if n % js_every == 0:
                         self.publish_states(stamp)
@@ -488,6 +496,31 @@ class SimNode:
                     values=[KeyValue("Temperature", str(SERVO_TEMPERATURE)),
                             KeyValue("Voltage", str(SERVO_VOLTAGE))]))
         self.diag.publish(arr)
+
+
+def own_clock():
+    """Makes this node its own clock: returns True if rospy runs on sim time here.
+
+    rospy subscribes every node with /use_sim_time to /clock in init_node, this one
+    too, though it is /clock's source: each of its /clock messages went out over TCP and
+    came back, deserialised on a thread of its own, the GIL passed back and forth
+    (the node at half the bare simulation's speed unpaced). The node instead drops that
+    subscription and sets rospy's time itself (``rospy.rostime._set_rostime``, the call
+    rospy's own /clock callback makes) as it publishes /clock, as gazebo_ros sets
+    roscpp's time from its world.
+    """
+    import rospy.impl.simtime as simtime
+    sub = getattr(simtime, "_clock_sub", None)
+    if sub is None:  # wall-clock time: nothing to replace
+        return False
+    sub.unregister()
+    simtime._clock_sub = None
+    return True
+
+
+def set_time(stamp):
+    """This node's rospy time, on sim time (own_clock)."""
+    rospy.rostime._set_rostime(stamp)
 
 
 def main():
