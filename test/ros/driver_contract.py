@@ -177,11 +177,21 @@ class DriverContract(unittest.TestCase):
         self.assertEqual(len(sources), 1, sources)
         self.assertNotIn(sources[0], dict(subs)["/clock"])
         self.assertIn(rospy.get_name(), dict(subs)["/clock"])
-        for _ in range(3):
-            status = rospy.wait_for_message(ACTION + "/status", GoalStatusArray, timeout=10)
-            now = rospy.wait_for_message("/clock", Clock, timeout=10).clock
-            self.assertGreater(status.header.stamp.to_sec(), 0.0)
-            self.assertLess(abs((now - status.header.stamp).to_sec()), 1.0)
+        # Each status as it arrives, with this node's sim time then (from /clock). The
+        # sim runs unpaced: a few wall ms of delivery are ~0.1 s of sim.
+        got = []
+        sub = rospy.Subscriber(ACTION + "/status", GoalStatusArray,
+                               lambda m: got.append((m.header.stamp.to_sec(), rospy.get_time())))
+        end = time.monotonic() + 30.0
+        while len(got) < 5 and time.monotonic() < end:
+            time.sleep(0.01)
+        sub.unregister()
+        self.assertGreaterEqual(len(got), 5)
+        for (s0, _), (s1, _) in zip(got, got[1:]):
+            self.assertGreater(s1, s0)  # its time advances (not frozen where it was set)
+        for stamp, now in got:  # and it is sim time (not the wall clock's 1.7e9 s); the
+            # status and /clock come over two connections, either may arrive first
+            self.assertLess(abs(stamp - now), 5.0)
 
 
 if __name__ == "__main__":

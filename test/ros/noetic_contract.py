@@ -5,7 +5,8 @@ import unittest
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from control_msgs.msg import GripperCommand, GripperCommandActionGoal, GripperCommandGoal
+from control_msgs.msg import (GripperCommand, GripperCommandActionGoal,
+                              GripperCommandActionResult, GripperCommandGoal)
 from std_srvs.srv import Empty
 
 from rostest_helpers import JointWatcher, action_client
@@ -48,13 +49,22 @@ class NoeticContract(unittest.TestCase):
 
     def test_3_grasp_stopped_by_the_object_aborts_after_3_s(self):
         self.send(OPEN, 1.0)
+        results = []  # the server's own stamp of each result (its sim time at the abort)
+        sub = rospy.Subscriber(ACTION + "/result", GripperCommandActionResult,
+                               lambda m: results.append(m.header.stamp))
         t0 = rospy.Time.now()
         state, res, feedback = self.send(CLOSED, 1.0)
         self.assertEqual(state, GoalStatus.ABORTED)  # the soup can stops the fingers
         self.assertIn("after 3.0 s", self.client.get_goal_status_text())
-        elapsed = (rospy.Time.now() - t0).to_sec()  # sim time; includes goal dispatch
+        end = rospy.Time.now() + rospy.Duration(5.0)
+        while not results and rospy.Time.now() < end:
+            rospy.sleep(0.05)
+        sub.unregister()
+        # Sim time from just before sending to the server's abort: the 3 s plus the goal's
+        # dispatch (unpaced, the wall time of the result's way back is seconds of sim).
+        elapsed = (results[-1] - t0).to_sec()
         self.assertGreaterEqual(elapsed, 3.0)
-        self.assertLess(elapsed, 5.0)
+        self.assertLess(elapsed, 5.0, "abort %.2f s of sim after sending" % elapsed)
         self.assertGreater(len(feedback), 5)  # feedback while moving
         self.assertGreater(res.position, OPEN + 0.3)
 

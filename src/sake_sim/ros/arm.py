@@ -27,6 +27,7 @@ from trajectory_msgs.msg import JointTrajectoryPoint
 
 from sake_sim.mounts import iiwa
 from sake_sim.mounts import joint_trajectory as JT
+from sake_sim.ros import publishing
 
 CONTROLLER = "/%s/PositionJointInterface_trajectory_controller" % iiwa.ROBOT
 ACTION = CONTROLLER + "/follow_joint_trajectory"
@@ -44,8 +45,8 @@ class ArmEndpoint:
                                              goal_cb=self.on_goal, cancel_cb=self.on_cancel,
                                              auto_start=False)
         self.guard = guard_class(types.SimpleNamespace(action_server=self.server), ACTION)
-        # queue_size=None: written at once on the physics thread (the node's /clock, see node.py)
-        self.state = rospy.Publisher(STATE_TOPIC, JointTrajectoryControllerState, queue_size=None)
+        # written on the physics thread, never waiting on a subscriber (ros/publishing.py)
+        self.state = publishing.publisher(STATE_TOPIC, JointTrajectoryControllerState)
         self._active = None  # (goal handle, JT.Execution)
         self._following = None  # the Mount the running goal drives
 

@@ -22,6 +22,7 @@ With ``~interface: noetic`` it speaks the later driver's interface B instead
 """
 import math
 import threading
+import time
 
 import actionlib
 import rospy
@@ -42,7 +43,7 @@ from sake_sim import mounts
 from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import arm as arm_ros
-from sake_sim.ros import interface
+from sake_sim.ros import interface, publishing
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
 
@@ -139,10 +140,10 @@ class GripperEndpoint:
             rospy.set_param(base + "/status_list_timeout", STATUS_LIST_TIMEOUT)
         self.server = actionlib.SimpleActionServer(base, GripperCommandAction,
                                                    execute_cb=self.execute, auto_start=False)
-        self.ranges = [rospy.Publisher("%s/proximity/%s" % (base, s), Range, queue_size=10)
+        self.ranges = [publishing.publisher("%s/proximity/%s" % (base, s), Range)
                        for s in names.SENSORS]
-        self.objects = {o.name: rospy.Publisher("%s/objects/%s" % (base, o.name), PoseStamped,
-                                                queue_size=10)
+        self.objects = {o.name: publishing.publisher("%s/objects/%s" % (base, o.name),
+                                                     PoseStamped)
                         for o in gripper.backend.scene.objects}
         rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
         rospy.Subscriber(base + "/palm", Point, self.on_palm, queue_size=1)
@@ -308,9 +309,9 @@ class SimNode:
         self.own_time = own_clock()
         if self.own_time:
             set_time(rospy.Time.from_sec(self.sim.time))
-        # queue_size=None: each message written at once on this thread (rospy's queued
-        # publisher hands every message to a writer thread: ~15 % of the unpaced speed).
-        self.clock = rospy.Publisher("/clock", Clock, queue_size=None)
+        # The topics published every period are written on the physics thread, never
+        # waiting on a subscriber (ros/publishing.py).
+        self.clock = publishing.publisher("/clock", Clock)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         kind = NoeticEndpoint if self.interface == "noetic" else GripperEndpoint
         self.endpoints = [kind(g, bases[g.name]) for g in self.sim.grippers.values()]
@@ -322,11 +323,11 @@ class SimNode:
                                  % len(self.endpoints))
             self.arms = [arm_ros.ArmEndpoint(g, GoalGuard) for g in self.sim.grippers.values()]
         if self.interface == "noetic":
-            self.joint_pubs = {ep.gripper.name: rospy.Publisher(
-                "/%s/joint_states" % self.ns[ep.gripper.name], JointState, queue_size=None)
+            self.joint_pubs = {ep.gripper.name: publishing.publisher(
+                "/%s/joint_states" % self.ns[ep.gripper.name], JointState)
                 for ep in self.endpoints}
         else:
-            self.joints = rospy.Publisher("joint_states", JointState, queue_size=None)
+            self.joints = publishing.publisher("joint_states", JointState)
         self.several = len(self.endpoints) > 1
         self._stop = threading.Event()
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
@@ -437,6 +438,10 @@ class SimNode:
                         return
                     raise
             pacer.after_step(self.sim.time)
+            # Let the node's other threads (goals, cancels, services) take the interpreter
+            # once a period: unpaced, this thread never waits (ros/publishing.py), and they
+            # got it only every 5 ms switch interval (a goal then started 2.3 s of sim late).
+            time.sleep(0)
 
     def publish_states(self, stamp):
         msg = JointState()
