@@ -188,7 +188,8 @@ class DriverContract(unittest.TestCase):
         sub.unregister()
         self.assertGreaterEqual(len(got), 5)
         for (s0, _), (s1, _) in zip(got, got[1:]):
-            self.assertGreater(s1, s0)  # its time advances (not frozen where it was set)
+            self.assertGreaterEqual(s1, s0)  # a status on a change can share a period's stamp
+        self.assertGreater(got[-1][0], got[0][0])  # its time advances (not frozen where set)
         for stamp, now in got:  # and it is sim time (not the wall clock's 1.7e9 s); the
             # status and /clock come over two connections, either may arrive first
             self.assertLess(abs(stamp - now), 5.0)
