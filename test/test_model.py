@@ -10,7 +10,7 @@ import pytest
 from sake_sim import backends
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
-from sake_sim.model import build_urdf, decompose, geometry, names
+from sake_sim.model import build_urdf, decompose, geometry, names, sensors
 from sake_sim.mounts import cartesian
 from sake_sim.scenes.objects import scene_for
 
@@ -63,8 +63,9 @@ def _mesh_files(root):
 def test_robot_description_is_the_simulated_model_with_an_inertia_free_root():
     """KDL (robot_state_publisher) warns about a root link with an inertia; the
     engines load the model whose root has one. The description names its meshes as
-    package:// resources (rviz), the engines' URDF relative to itself. Otherwise the
-    two are the same, for each model."""
+    package:// resources (rviz), the engines' URDF relative to itself. The sensor
+    frames are links of the description only: each where model.sensors puts the
+    engines' rays. Otherwise the two are the same, for each model."""
     for model in ("mesh", "boxes"):
         sim = ET.parse(build_urdf.sim_urdf(model)).getroot()
         ros = ET.parse(build_urdf.description_urdf(model)).getroot()
@@ -77,6 +78,16 @@ def test_robot_description_is_the_simulated_model_with_an_inertia_free_root():
             uri = m.get("filename")
             assert uri.startswith(build_urdf.PACKAGE_URI)
             m.set("filename", uri[len(build_urdf.PACKAGE_URI):])
+        joints = {j.get("name"): j for j in ros.findall("joint")}
+        for sensor, (link, origin, pitch) in zip(names.SENSORS, sensors.frames(model)):
+            j = joints[sensor + "_joint"]
+            assert j.find("parent").get("link") == link and j.find("child").get("link") == sensor
+            xyz = [float(v) for v in j.find("origin").get("xyz").split()]
+            rpy = [float(v) for v in j.find("origin").get("rpy").split()]
+            assert xyz == pytest.approx(origin, abs=1e-6)
+            assert rpy == pytest.approx((0.0, pitch, 0.0), abs=1e-4)  # %.6g in the file
+            ros.remove(j)
+            ros.remove([l for l in ros.findall("link") if l.get("name") == sensor][0])
 
         def elements(tree):
             return [(e.tag, sorted(e.attrib.items())) for e in tree.iter()]

@@ -86,16 +86,9 @@
     <axis xyz="0 0 1"/>
     <limit lower="-3.05433" upper="3.05433" effort="40" velocity="2.35619"/>
   </joint>
-  <joint name="iiwa_joint_ee" type="fixed">
-    <parent link="iiwa_link_7"/><child link="iiwa_link_ee"/>
-    <origin xyz="0 0 0.045" rpy="0 0 0"/>
-  </joint>
-  <link name="iiwa_link_ee">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
   <joint name="left_ezgripper_flange_joint" type="fixed">
-    <parent link="iiwa_link_ee"/><child link="left_ezgripper_palm_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.5708 0"/>
+    <parent link="iiwa_link_7"/><child link="left_ezgripper_palm_link"/>
+    <origin xyz="0 0 0.045" rpy="0 -1.5708 0"/>
   </joint>
   <link name="left_ezgripper_palm_link">
     <inertial><origin xyz="0.04325 0 -0.01275" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000307464" ixy="0" ixz="0" iyy="0.000328056" iyz="0" izz="0.00035352"/></inertial>
@@ -116,13 +109,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_prox_L1_1"/>
-    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
     <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
@@ -135,13 +121,6 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_1"/><child link="left_ezgripper_prox_L2_1"/>
-    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.92969e-06" ixy="0" ixz="0" iyy="1.13214e-05" iyz="0" izz="1.21418e-05"/></inertial>
@@ -156,13 +135,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_prox_L1_2"/>
-    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
     <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
@@ -175,12 +147,5 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_2"/><child link="left_ezgripper_prox_L2_2"/>
-    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
 </robot>

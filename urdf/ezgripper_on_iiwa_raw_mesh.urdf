@@ -86,16 +86,9 @@
     <axis xyz="0 0 1"/>
     <limit lower="-3.05433" upper="3.05433" effort="40" velocity="2.35619"/>
   </joint>
-  <joint name="iiwa_joint_ee" type="fixed">
-    <parent link="iiwa_link_7"/><child link="iiwa_link_ee"/>
-    <origin xyz="0 0 0.045" rpy="0 0 0"/>
-  </joint>
-  <link name="iiwa_link_ee">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
   <joint name="left_ezgripper_flange_joint" type="fixed">
-    <parent link="iiwa_link_ee"/><child link="left_ezgripper_palm_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.5708 0"/>
+    <parent link="iiwa_link_7"/><child link="left_ezgripper_palm_link"/>
+    <origin xyz="0 0 0.045" rpy="0 -1.5708 0"/>
   </joint>
   <link name="left_ezgripper_palm_link">
     <inertial><origin xyz="0.0400239 0.000238792 -0.00944274" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000218998" ixy="-3.84376e-07" ixz="1.35676e-05" iyy="0.000201143" iyz="1.40526e-06" izz="0.000243959"/></inertial>
@@ -116,13 +109,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_prox_L1_1"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
@@ -135,13 +121,6 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_1"/><child link="left_ezgripper_prox_L2_1"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0228217 -1.30522e-07 -0.00176851" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.01215e-06" ixy="2.08497e-12" ixz="1.04872e-07" iyy="7.57361e-06" iyz="3.18889e-11" izz="7.96089e-06"/></inertial>
@@ -156,13 +135,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_prox_L1_2"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
@@ -175,12 +147,5 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_2"/><child link="left_ezgripper_prox_L2_2"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
   </joint>
 </robot>

@@ -30,13 +30,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_prox_L1_1"/>
-    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
     <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
@@ -49,13 +42,6 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_1"/><child link="left_ezgripper_prox_L2_1"/>
-    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.92969e-06" ixy="0" ixz="0" iyy="1.13214e-05" iyz="0" izz="1.21418e-05"/></inertial>
@@ -70,13 +56,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_prox_L1_2"/>
-    <origin xyz="0.0259 0 -0.0117" rpy="0 1.5708 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
     <visual><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><geometry><box size="0.0694 0.03 0.0221"/></geometry><material name="sake_grey"/></visual>
@@ -89,12 +68,5 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_2"/><child link="left_ezgripper_prox_L2_2"/>
-    <origin xyz="0.0227 0 -0.0113" rpy="0 1.5708 0"/>
   </joint>
 </robot>

@@ -30,13 +30,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_prox_L1_1"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
@@ -49,13 +42,6 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_1">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_1_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_1"/><child link="left_ezgripper_prox_L2_1"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0228217 -1.30522e-07 -0.00176851" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.01215e-06" ixy="2.08497e-12" ixz="1.04872e-07" iyy="7.57361e-06" iyz="3.18889e-11" izz="7.96089e-06"/></inertial>
@@ -70,13 +56,6 @@
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
   </joint>
-  <link name="left_ezgripper_prox_L1_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L1_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_prox_L1_2"/>
-    <origin xyz="0.0259 0 -0.01125" rpy="0 1.51783 0"/>
-  </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/ezgripper_gen2/SAKE_Finger_L2_Gen2.stl"/></geometry><material name="sake_grey"/></visual>
@@ -89,12 +68,5 @@
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
     <dynamics damping="0" friction="0"/>
-  </joint>
-  <link name="left_ezgripper_prox_L2_2">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
-  </link>
-  <joint name="left_ezgripper_prox_L2_2_joint" type="fixed">
-    <parent link="left_ezgripper_finger_L2_2"/><child link="left_ezgripper_prox_L2_2"/>
-    <origin xyz="0.0227 0 -0.0038042" rpy="0 1.21996 0"/>
   </joint>
 </robot>

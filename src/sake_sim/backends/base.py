@@ -18,7 +18,7 @@ import math
 
 from sake_sim.gripper import params as P
 from sake_sim.gripper.springs import spring_torque  # noqa: F401 (the engines' springs)
-from sake_sim.model import build_urdf, geometry
+from sake_sim.model import build_urdf, geometry, sensors
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim import mounts
 from sake_sim.mounts import DEFAULT_MOUNT, check_mount
@@ -187,7 +187,19 @@ class Backend(abc.ABC):
 
     @abc.abstractmethod
     def link_pose(self, link):
-        """World pose ((x, y, z), (qx, qy, qz, qw)) of a gripper link."""
+        """World pose ((x, y, z), (qx, qy, qz, qw)) of a gripper link, or of a proximity
+        sensor's frame (names.SENSORS; sensor_pose)."""
+
+    def sensor_pose(self, sensor):
+        """World pose of a proximity sensor's frame: its finger link's pose composed with
+        the frame's place on the link (the engines' models carry no sensor links)."""
+        from scipy.spatial.transform import Rotation  # (tests and tools only: lazily)
+        link, xyz, q = sensors.pose_in_link(self.model, sensor)
+        p, lq = self.link_pose(link)
+        r = Rotation.from_quat(lq)
+        d = r.apply(xyz)
+        return (tuple(float(a + b) for a, b in zip(p, d)),
+                tuple(float(v) for v in (r * Rotation.from_quat(q)).as_quat()))
 
     # --- objects ------------------------------------------------------------
     @abc.abstractmethod

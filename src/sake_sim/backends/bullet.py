@@ -133,9 +133,17 @@ class BulletBackend(Backend):
                             p.setCollisionFilterPair(g, g, j, k, 0)
             p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0,
                              linearDamping=0.0, angularDamping=0.0)
-        # One batch of rays per sensor link, in that link's frame (sake_sim.model.sensors).
-        self._rays = [([a for a, _ in rays], [b for _, b in rays], links[sensor])
-                      for sensor, rays in zip(names.SENSORS, sensors.ray_segments(self.model))]
+        # One batch of rays per sensor, from its finger link (model.sensors.link_rays).
+        # rayTestBatch takes a link's rays in its inertial (centre of mass) frame, not
+        # the URDF link frame: move them there.
+        self._rays = []
+        for link, rays in sensors.link_rays(self.model):
+            i = links[link]
+            _, _, _, com, com_q = p.getDynamicsInfo(g, i)[:5]
+            inv_pos, inv_q = p.invertTransform(com, com_q)
+            local = [[p.multiplyTransforms(inv_pos, inv_q, point, (0, 0, 0, 1))[0]
+                      for point in ends] for ends in zip(*rays)]
+            self._rays.append((local[0], local[1], i))
         self._objects = {}
         self._inertial = {}  # object body -> its base's inertial frame in its link frame
         for spec in scene.objects:
@@ -319,6 +327,8 @@ class BulletBackend(Backend):
         self._mount_command = (tuple(velocities), tuple(max_forces))  # sent by step()
 
     def link_pose(self, link):
+        if link in names.SENSORS:
+            return self.sensor_pose(link)
         i = self._links[link]
         if i < 0:
             return self._p.getBasePositionAndOrientation(self._gripper)

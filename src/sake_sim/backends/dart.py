@@ -218,14 +218,14 @@ class DartBackend(Backend):
         w.addSkeleton(g)
 
         # Per sensor, its body node and a 2n x 4 matrix of homogeneous ray starts then
-        # ends (sensor frame): one product with the node's transform puts all its rays
+        # ends (its finger link's frame): one product with the node's transform puts all its rays
         # in the world, as C-contiguous rows (handed to DART without a copy).
-        segments = sensors.ray_segments(self.model)
-        self._rays_per_sensor = len(segments[0])
+        segments = sensors.link_rays(self.model)  # in each finger link's frame
+        self._rays_per_sensor = len(segments[0][1])
         self._sensor_rays = [
-            (g.getBodyNode(sensor),
+            (g.getBodyNode(link),
              np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
-            for sensor, rays in zip(names.SENSORS, segments)]
+            for link, rays in segments]
         self._objects = {}
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
         # Rays always go through Bullet's detector (the only one of DART's four that
@@ -520,6 +520,8 @@ class DartBackend(Backend):
                 self._gripper.setForceUpperLimits(self._servo_mount_dofs, f)
 
     def link_pose(self, link):
+        if link in names.SENSORS:
+            return self.sensor_pose(link)
         T = self._gripper.getBodyNode(link).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
 

@@ -6,6 +6,8 @@ of rays along the face (PROXIMITY_RAY_FRACTIONS), each starting PROXIMITY_RAY_IN
 inside the face under it, so a touching object is still seen, and reaching
 PROXIMITY_RANGE out of it.
 """
+import math
+
 from sake_sim.gripper import params as P
 from sake_sim.model import geometry, names
 from sake_sim.model.geometry import DEFAULT_MODEL
@@ -24,6 +26,43 @@ def ray_segments(model=DEFAULT_MODEL):
             out.append([((off - P.PROXIMITY_RAY_INSET, 0.0, along),
                          (off + P.PROXIMITY_RANGE, 0.0, along)) for off, along in face.rays])
     return out
+
+
+def frames(model=DEFAULT_MODEL):
+    """Per sensor (names.SENSORS order): (its link's name, origin xyz in that link's frame,
+    pitch rad): the sensor frame is the link frame moved to origin and turned by pitch
+    about y (the URDF's fixed joint of the ROS description)."""
+    shape = geometry.shape_of(model)
+    out = []
+    for finger in names.FINGERS:
+        for segment in names.SEGMENTS:
+            face = geometry.sensor_face(segment, shape)
+            out.append((names.link_of(finger, segment), face.origin, face.pitch))
+    return out
+
+
+def _in_link(point, origin, pitch):
+    """A point of a sensor frame in its link's frame (rotation about y by pitch)."""
+    x, y, z = point
+    c, s = math.cos(pitch), math.sin(pitch)
+    return (origin[0] + c * x + s * z, origin[1] + y, origin[2] - s * x + c * z)
+
+
+def link_rays(model=DEFAULT_MODEL):
+    """Per sensor (names.SENSORS order): (its link's name, rays as ray_segments gives them,
+    in the link's own frame). The engines cast from the links: the simulator's URDFs
+    carry no sensor links (a fixed link cost Bullet ~1 us a step each, urdf/README.md)."""
+    out = []
+    for (link, origin, pitch), rays in zip(frames(model), ray_segments(model)):
+        out.append((link, [(_in_link(a, origin, pitch), _in_link(b, origin, pitch))
+                           for a, b in rays]))
+    return out
+
+
+def pose_in_link(model, sensor):
+    """A sensor frame's pose in its link's frame: (link, xyz, quaternion xyzw)."""
+    link, origin, pitch = frames(model)[names.SENSORS.index(sensor)]
+    return link, origin, (0.0, math.sin(0.5 * pitch), 0.0, math.cos(0.5 * pitch))
 
 
 def distance_from_fraction(fraction):
