@@ -19,7 +19,7 @@ import math
 from sake_sim.gripper import params as P
 from sake_sim.gripper.springs import spring_torque  # noqa: F401 (the engines' springs)
 from sake_sim.model import build_urdf, geometry, sensors
-from sake_sim.model.names import ALL_SENSORS
+from sake_sim.model.names import ALL_SENSORS, SENSORS
 from sake_sim import mounts
 from sake_sim.mounts import DEFAULT_MOUNT, check_mount
 
@@ -185,17 +185,23 @@ class Backend(abc.ABC):
         (N or N m); held until changed. ``reset`` holds every joint still at the model's
         effort limit. An engine may drive a prismatic mount as prescribed motion (DART)."""
 
-    @abc.abstractmethod
     def link_pose(self, link):
         """World pose ((x, y, z), (qx, qy, qz, qw)) of a gripper link, or of a proximity
         sensor's frame (names.SENSORS; sensor_pose)."""
+        if link in SENSORS:
+            return self.sensor_pose(link)
+        return self._link_pose(link)
+
+    @abc.abstractmethod
+    def _link_pose(self, link):
+        """World pose of a link of the engine's model."""
 
     def sensor_pose(self, sensor):
         """World pose of a proximity sensor's frame: its finger link's pose composed with
         the frame's place on the link (the engines' models carry no sensor links)."""
         from scipy.spatial.transform import Rotation  # (tests and tools only: lazily)
         link, xyz, q = sensors.pose_in_link(self.model, sensor)
-        p, lq = self.link_pose(link)
+        p, lq = self._link_pose(link)
         r = Rotation.from_quat(lq)
         d = r.apply(xyz)
         return (tuple(float(a + b) for a, b in zip(p, d)),

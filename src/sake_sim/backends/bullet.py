@@ -326,9 +326,7 @@ class BulletBackend(Backend):
     def set_mount_velocities(self, velocities, max_forces):
         self._mount_command = (tuple(velocities), tuple(max_forces))  # sent by step()
 
-    def link_pose(self, link):
-        if link in names.SENSORS:
-            return self.sensor_pose(link)
+    def _link_pose(self, link):
         i = self._links[link]
         if i < 0:
             return self._p.getBasePositionAndOrientation(self._gripper)

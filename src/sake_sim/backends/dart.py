@@ -217,10 +217,10 @@ class DartBackend(Backend):
                     sn.getDynamicsAspect().setFrictionCoeff(P.FINGER_FRICTION)
         w.addSkeleton(g)
 
-        # Per sensor, its body node and a 2n x 4 matrix of homogeneous ray starts then
-        # ends (its finger link's frame): one product with the node's transform puts all its rays
-        # in the world, as C-contiguous rows (handed to DART without a copy).
-        segments = sensors.link_rays(self.model)  # in each finger link's frame
+        # Per sensor, its finger link's body node and a 2n x 4 matrix of homogeneous ray
+        # starts then ends in that link's frame: one product with the node's transform
+        # puts all its rays in the world, as C-contiguous rows (handed to DART as is).
+        segments = sensors.link_rays(self.model)
         self._rays_per_sensor = len(segments[0][1])
         self._sensor_rays = [
             (g.getBodyNode(link),
@@ -519,9 +519,7 @@ class DartBackend(Backend):
                 self._gripper.setForceLowerLimits(self._servo_mount_dofs, -f)
                 self._gripper.setForceUpperLimits(self._servo_mount_dofs, f)
 
-    def link_pose(self, link):
-        if link in names.SENSORS:
-            return self.sensor_pose(link)
+    def _link_pose(self, link):
         T = self._gripper.getBodyNode(link).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
 
