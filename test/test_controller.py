@@ -110,3 +110,42 @@ def test_the_coupled_baseline_samples_no_sensor():
     assert c.sensors_read() == ()
     assert all(math.isnan(x) for x in c.sensor_distances)
     b.close()
+
+
+def test_a_held_joint_pushed_open_gives_its_wire_to_the_joint_the_tendon_moves():
+    """One wire: while finger 1's tip closes alone (its base held) and the base is pushed
+    open at 2 rad/s, the base pays out w_b * 2 rad/s of closure, which the tip takes up
+    over its weight; finger 2 presses (both joints moving): nothing is redistributed."""
+    tip_only = (0.0, 1.0 / tendon.TIP_WEIGHT)
+    press = (0.5, 0.5)
+    extra = tendon.given_back(tip_only + press, (-2.0, 5.0, -2.0, 5.0))
+    assert extra[1] == pytest.approx(2.0 * tendon.BASE_WEIGHT / tendon.TIP_WEIGHT)
+    assert extra[0] == extra[2] == extra[3] == 0.0
+    # A held joint that closes takes no wire (its own hold closes it), and a base alone
+    # closing over a tip pushed open takes the tip's.
+    assert tendon.given_back(tip_only * 2, (2.0, 5.0, 0.0, 5.0)) == [0.0] * 4
+    base_only = (1.0 / tendon.BASE_WEIGHT, 0.0)
+    extra = tendon.given_back(base_only * 2, (4.0, -1.0, 4.0, 0.0))
+    assert extra == pytest.approx([tendon.TIP_WEIGHT / tendon.BASE_WEIGHT, 0.0, 0.0, 0.0])
+
+
+def test_a_tip_closing_while_its_base_is_pushed_open_turns_faster_than_alone():
+    """In a free close the fingertips meet and the closing tips push the bases back open;
+    the wire the bases give goes to the tips, which then turn faster than the servo's
+    speed alone turns a tip (the tendon's length), up to the joints' speed limit. (On
+    DART: Bullet's box fingertips meet askew, and their impacts throw the joints.)"""
+    b = backends.create("dart")
+    b.load(scene_for("empty"))
+    c = GripperController(b)
+    c.command(Goal.from_percent(0.0, 100.0))
+    alone = reference_speed(P.SERVO_TORQUE_AT_FULL_EFFORT) / tendon.TIP_WEIGHT
+    fastest = 0.0
+    for _ in range(80):
+        c.step()
+        qd = b.joint_velocities()
+        for f, (base, tip) in enumerate(((0, 1), (2, 3))):
+            if c.fingers[f].phase == "close_tip" and qd[base] < -0.5:
+                fastest = max(fastest, qd[tip])
+    b.close()
+    assert fastest > 1.1 * alone
+    assert fastest < P.JOINT_VELOCITY_LIMIT * 1.05

@@ -102,5 +102,6 @@ def test_a_free_close_runs_at_the_servos_speed(engine):
     b.close()
     r = F.free_close(engine, seconds=2.0)
     assert r["closure"] > 0.7
-    if engine == "dart":  # Bullet's box fingertips jam askew and slide for ~1.3-1.8 s
-        assert r["still_after"] < 1.0  # it comes to rest (no chatter)
+    if engine == "dart":  # Bullet's box fingertips meet askew and slide for ~1.1 s
+        assert r["still_after"] < 0.8  # it comes to rest (no chatter); 0.82 s before the tips
+        # took up the wire the pushed-open bases gave back

@@ -20,7 +20,10 @@ routing: the mechanism would move whichever joint resists least (with these
 springs' preloads the bases first, until they meet something: PAPER II-C);
 Algorithm 1 decides it from the proximity sensors, as the paper does. Where the
 two disagree (a tip closing while its base is pushed back), the joint Algorithm
-1 holds resists with the tendon's tension at its pulley, as a stopped base would.
+1 holds resists with the tendon's tension at its pulley, as a stopped base would,
+and the wire it gives back goes on to the joint the tendon moves (one wire:
+tendon.given_back), as Algorithm 1's line 18 aims the tip at newPos minus the
+measured base.
 The ``coupled`` actuation is the comparison's baseline: no sensors, both
 joints of a finger follow half the closure through a position servo on the
 same motors (Backend.set_position_targets).
@@ -211,10 +214,15 @@ class GripperController:
         # joint into a stop: within the period it covers at most half the way there
         # (DART exploded when a base met its stop at the tendon's 4.5 rad/s).
         lo, hi, friction = P.JOINT_LOWER, P.JOINT_UPPER, P.SERVO_BACKDRIVE_FRICTION
+        v_max = P.JOINT_VELOCITY_LIMIT
         half_rate = 0.5 / T
         speeds, limits = [], []
-        for route, target, qj, tj in zip(routes, targets, q, torques):
-            v = route * speed if route else _HOLD_RATE * (target - qj)
+        # Closing, the wire a held joint gives back as it is pushed open goes on to the
+        # joint the tendon moves (tendon.given_back), up to the fastest a joint turns.
+        given = tendon.given_back(routes, qd) if speed > 0.0 else (0.0,) * 4
+        for route, target, qj, tj, extra in zip(routes, targets, q, torques, given):
+            v = (min(route * speed + extra, v_max) if extra else route * speed) if route else \
+                _HOLD_RATE * (target - qj)
             v_lo, v_hi = (lo - qj) * half_rate, (hi - qj) * half_rate
             speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
             limits.append(tj if tj > friction else friction)

@@ -46,6 +46,28 @@ def closure_rate(velocities):
     return 0.5 * (BASE_WEIGHT * (v1 + v2) + TIP_WEIGHT * (w1 + w2))
 
 
+def given_back(routes, velocities):
+    """The extra speed (rad/s, per joint) the tendon's length gives the joint it moves in a
+    finger while the finger's other joint, held, is pushed open: that joint pays wire
+    back at ``w_held * speed``, and the wire is one length, so the moving joint takes it
+    up at its route's share (closure speed per joint speed, ``routes`` as the
+    controller's). Algorithm 1 says the same of the targets: line 18 aims the tip at
+    newPos minus the *measured* base. Only wire given back counts: a held joint that
+    closes is closed by its own hold, and taking wire for it would turn a gripping
+    joint's motor round with another joint's jitter. A finger whose two joints the
+    tendon moves (pressing) or neither gives nothing. Joint order as ``closure``."""
+    out = [0.0, 0.0, 0.0, 0.0]
+    for base in (0, 2):
+        tip = base + 1
+        if (routes[base] > 0.0) == (routes[tip] > 0.0):
+            continue
+        moving, held = (base, tip) if routes[base] > 0.0 else (tip, base)
+        wire = -WEIGHTS[held] * velocities[held]
+        if wire > 0.0:
+            out[moving] = routes[moving] * wire
+    return out
+
+
 def joint_torques(servo_torque):
     """The torque a servo torque (N m at the shaft) puts on each finger joint, N m."""
     return tuple(servo_torque * s for s in _TORQUE_SHARE)
