@@ -221,8 +221,12 @@ class GripperController:
         # joint the tendon moves (tendon.given_back), up to the fastest a joint turns.
         given = tendon.given_back(routes, qd) if speed > 0.0 else (0.0,) * 4
         for route, target, qj, tj, extra in zip(routes, targets, q, torques, given):
-            v = (min(route * speed + extra, v_max) if extra else route * speed) if route else \
-                _HOLD_RATE * (target - qj)
+            if not route:
+                v = _HOLD_RATE * (target - qj)
+            elif extra:
+                v = min(route * speed + extra, v_max)
+            else:
+                v = route * speed
             v_lo, v_hi = (lo - qj) * half_rate, (hi - qj) * half_rate
             speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
             limits.append(tj if tj > friction else friction)
