@@ -5,8 +5,9 @@ import unittest
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from control_msgs.msg import (GripperCommand, GripperCommandActionGoal,
-                              GripperCommandActionResult, GripperCommandGoal)
+from control_msgs.msg import (GripperCommand, GripperCommandActionFeedback,
+                              GripperCommandActionGoal, GripperCommandActionResult,
+                              GripperCommandGoal)
 from std_srvs.srv import Empty
 
 from rostest_helpers import JointWatcher, action_client
@@ -49,9 +50,19 @@ class NoeticContract(unittest.TestCase):
 
     def test_3_grasp_stopped_by_the_object_aborts_after_3_s(self):
         self.send(OPEN, 1.0)
-        results = []  # the server's own stamp of each result (its sim time at the abort)
-        sub = rospy.Subscriber(ACTION + "/result", GripperCommandActionResult,
-                               lambda m: results.append(m.header.stamp))
+        # Sim-time bounds on the server's abort (its result's stamp). Not early: at least
+        # 3 s after the client's clock just before sending. Not late: at most 3 s (plus a
+        # step) after the server's first feedback, which it sends once the goal runs.
+        # From the client's clock alone the goal's dispatch would count against the upper
+        # bound: unpaced, a loaded machine's wall-time delay is whole seconds of sim.
+        started, results = [], []
+        subs = [rospy.Subscriber(ACTION + "/feedback", GripperCommandActionFeedback,
+                                 lambda m: started.append(m.header.stamp)),
+                rospy.Subscriber(ACTION + "/result", GripperCommandActionResult,
+                                 lambda m: results.append(m.header.stamp))]
+        ready = rospy.Time.now() + rospy.Duration(10.0)  # connected before the goal goes
+        while min(sub.get_num_connections() for sub in subs) == 0 and rospy.Time.now() < ready:
+            rospy.sleep(0.01)
         t0 = rospy.Time.now()
         state, res, feedback = self.send(CLOSED, 1.0)
         self.assertEqual(state, GoalStatus.ABORTED)  # the soup can stops the fingers
@@ -59,12 +70,11 @@ class NoeticContract(unittest.TestCase):
         end = rospy.Time.now() + rospy.Duration(5.0)
         while not results and rospy.Time.now() < end:
             rospy.sleep(0.05)
-        sub.unregister()
-        # Sim time from just before sending to the server's abort: the 3 s plus the goal's
-        # dispatch (unpaced, the wall time of the result's way back is seconds of sim).
-        elapsed = (results[-1] - t0).to_sec()
-        self.assertGreaterEqual(elapsed, 3.0)
-        self.assertLess(elapsed, 5.0, "abort %.2f s of sim after sending" % elapsed)
+        for sub in subs:
+            sub.unregister()
+        self.assertGreaterEqual((results[-1] - t0).to_sec(), 3.0)
+        late = (results[-1] - started[0]).to_sec()
+        self.assertLess(late, 3.2, "abort %.2f s after the goal's first feedback" % late)
         self.assertGreater(len(feedback), 5)  # feedback while moving
         self.assertGreater(res.position, OPEN + 0.3)
 
