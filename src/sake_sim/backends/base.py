@@ -7,7 +7,9 @@ order (base 1, tip 1, base 2, tip 2), SI units.
 The mount (what carries the palm: sake_sim.mounts) is whatever movable joints
 the loaded model has besides the fingers (``mount_joints``, in the URDF's
 order); a backend only reads them and drives their velocity motors, the mount
-in the core owns their trajectories and servo.
+in the core owns their trajectories and servo. An arm's joints (mounts.ARMS)
+are moved as prescribed, exactly at their commanded velocities
+(mounts.prescribed), the gripper a body of its own held on the flange.
 
 Commands (motors, torques, the mount's motors) are held until changed: ``step(n)``
 advances n physics steps on them, so a controller running at a lower rate than
@@ -184,6 +186,12 @@ class Backend(abc.ABC):
         """Each mount joint's motor drives it at ``velocities`` with at most ``max_forces``
         (N or N m); held until changed. ``reset`` holds every joint still at the model's
         effort limit. An engine may drive a prismatic mount as prescribed motion (DART)."""
+
+    def flange_load(self):
+        """The gripper's load on an arm's flange (mounts.ARMS) over the last step:
+        (force (N), torque (N m) about the palm's origin), world frame; None on a
+        mount that is not an arm. The arm's mount checks its joints' torques with it."""
+        return None
 
     def link_pose(self, link):
         """World pose ((x, y, z), (qx, qy, qz, qw)) of a gripper link, or of a proximity

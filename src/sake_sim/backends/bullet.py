@@ -21,12 +21,22 @@ Bullet knowledge kept here:
   divided by n; and the torques and contact forces it reports are the last
   substep's impulses over the whole call's time, so they are multiplied by n.
   pybullet's joint damping is added once per call, so it stays off.
+* Under an arm (mounts.ARMS) the arm is not part of the gripper's multibody:
+  Featherstone's per-link work in every row of the MLCP made the arm-and-gripper
+  body step at 2-3x the lift's, with nothing touching the arm. Its links are
+  static bodies moved each period to where its prescribed joints put them
+  (mounts.prescribed); the gripper is a floating multibody whose palm a fixed
+  constraint holds on the flange, the constraint's target moved every substep
+  (one ``stepSimulation`` call per substep, as a target held over a call's
+  substeps would jerk the palm once a period). The palm lags its target by
+  about 4 substeps of its motion (0.4 mm at 0.1 m/s).
 * The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
   per sensor, and see only collision group 1 (objects and floor), never the
   gripper (group 2).
 """
 import math
 import os
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pybullet
@@ -35,16 +45,20 @@ from pybullet_utils import bullet_client
 
 from sake_sim.backends.base import Backend, Contact, spring_torque
 from sake_sim.gripper import params as P
-from sake_sim.model import names, sensors
+from sake_sim.model import build_urdf, names, sensors
+from sake_sim.model.arm import MATERIALS
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import distance_from_fraction
-from sake_sim.mounts import DEFAULT_MOUNT
+from sake_sim.mounts import ARMS, DEFAULT_MOUNT
+from sake_sim.mounts.prescribed import PrescribedArm
 
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2
 _MOUNT_GROUP = 4
 _ALL = 0xFFFF
+#: The arm's colours by material name (the arm's URDF).
+_ARM_COLOURS = {k: [float(v) for v in rgba.split()] for k, rgba in MATERIALS.items()}
 SOLVERS = ("si", "dantzig")
 #: Sequential impulses stop iterating below this residual. CHOSEN: pybullet's
 #: 1e-7 ran all 50 iterations on every grasp step; with 1e-4 the soup can, coffee
@@ -56,6 +70,10 @@ _SI_RESIDUAL = 1e-4
 #: RMS at the joints); 1e-6 and 1e-5 hold it still with < 0.03 mm penetration,
 #: 1e-5 with the least slip of the box (0.5 mm).
 _DANTZIG_CFM = 1e-5
+#: The most force the flange's fixed constraint applies to hold the palm, N. CHOSEN:
+#: far above any load on the gripper (a 20 kg pinch is 196 N) and below what would
+#: fling it; the arm's own limits are its joints' torques, checked by the mount.
+_FLANGE_FORCE = 5000.0
 
 
 class BulletBackend(Backend):
@@ -75,6 +93,7 @@ class BulletBackend(Backend):
         self._p = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self._solver_iterations = solver_iterations
         self._gripper = None
+        self._arm = None  # the prescribed arm under an arm mount (mounts.ARMS)
         self._objects = {}
 
     # --- life cycle ---------------------------------------------------------
@@ -104,8 +123,13 @@ class BulletBackend(Backend):
                 basePosition=t.centre)
             p.changeDynamics(table, -1, lateralFriction=P.FLOOR_FRICTION)
             self._surfaces.append(table)
-        g = p.loadURDF(self.urdf_path, basePosition=self.place_mount(scene), useFixedBase=True,
-                       flags=p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT)
+        flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        root = self.place_mount(scene)
+        if self.mount in ARMS:
+            self._arm = PrescribedArm(self.urdf_path, names.PALM_LINK, root)
+            g = p.loadURDF(build_urdf.flange_gripper_urdf_path(self.model), flags=flags)
+        else:
+            g = p.loadURDF(self.urdf_path, basePosition=root, useFixedBase=True, flags=flags)
         self._gripper = g
         index = {p.getJointInfo(g, j)[1].decode(): j for j in range(p.getNumJoints(g))}
         links = {p.getJointInfo(g, j)[12].decode(): j for j in range(p.getNumJoints(g))}
@@ -113,9 +137,11 @@ class BulletBackend(Backend):
         self._links = links
         self._link_names = {i: n for n, i in links.items()}
         self._joints = [index[j] for j in names.FINGER_JOINTS]
-        self._mount = [index[j] for j in self.mount_joints]
+        self._mount = [index[j] for j in self.mount_joints if j in index]  # the body's own
         self._mount_limits = [p.getJointInfo(g, j)[10] for j in self._mount]  # effort, URDF
         self._state_joints = self._joints + self._mount  # one getJointStates call
+        if self._arm is not None:
+            self._load_arm()
         self._rates = [P.BASE_SPRING_RATE if s == "base" else P.TIP_SPRING_RATE
                        for _ in names.FINGERS for s in names.SEGMENTS]
         gripper = set(names.GRIPPER_LINKS + names.SENSORS)
@@ -149,6 +175,51 @@ class BulletBackend(Backend):
         for spec in scene.objects:
             self._objects[spec.name] = self._make_object(spec)
         self.reset(0)
+
+    def _load_arm(self):
+        """The arm's links as static bodies (moved by _place_arm) and the fixed
+        constraint holding the gripper's palm (its base) on the flange."""
+        p = self._p
+        self._arm_links = []  # (link name, static body)
+        for link in ET.parse(build_urdf.arm_urdf_path()).getroot().findall("link"):
+            shapes = {}
+            for kind in ("collision", "visual"):
+                mesh = link.find(kind + "/geometry/mesh")
+                if mesh is not None:
+                    shapes[kind] = os.path.join(build_urdf.URDF_DIR, mesh.get("filename"))
+            col = p.createCollisionShape(p.GEOM_MESH, fileName=shapes["collision"])
+            vis = p.createVisualShape(p.GEOM_MESH, fileName=shapes["visual"],
+                                      rgbaColor=_ARM_COLOURS[link.find("visual/material")
+                                                             .get("name")])
+            body = p.createMultiBody(0.0, col, vis)
+            # Objects and floor only: the mask keeps them from the rays; pairs keep the
+            # gripper off them (the masks alone let the palm touch link 7 on its flange).
+            p.setCollisionFilterGroupMask(body, -1, _MOUNT_GROUP, _OBJECTS_GROUP)
+            for j in range(-1, p.getNumJoints(self._gripper)):
+                p.setCollisionFilterPair(self._gripper, body, j, -1, 0)
+            self._arm_links.append((link.get("name"), body))
+        # The constraint's frame on the gripper is the palm's link frame, given in the
+        # base's inertial frame (pybullet's frame for a base).
+        com, com_q = p.getDynamicsInfo(self._gripper, -1)[3:5]
+        self._palm_in_com = p.invertTransform(com, com_q)
+        self._palm_com = (com, com_q)
+        self._flange = p.createConstraint(self._gripper, -1, -1, -1, p.JOINT_FIXED, (0, 0, 0),
+                                          self._palm_in_com[0], (0, 0, 0),
+                                          self._palm_in_com[1], (0, 0, 0, 1))
+        p.changeConstraint(self._flange, maxForce=_FLANGE_FORCE)
+
+    def _place_arm(self, palm_too):
+        """Moves the arm's static links to its joints' pose (and the gripper's palm onto
+        the flange, at rest, when ``palm_too``: a reset or a drawn pose)."""
+        p, poses = self._p, self._arm.link_poses()
+        for name, body in self._arm_links:
+            p.resetBasePositionAndOrientation(body, *poses[name])
+        palm = self._arm.tip_pose()
+        p.changeConstraint(self._flange, palm[0], palm[1], maxForce=_FLANGE_FORCE)
+        if palm_too:
+            p.resetBasePositionAndOrientation(self._gripper,
+                                              *p.multiplyTransforms(*palm, *self._palm_com))
+            p.resetBaseVelocity(self._gripper, (0, 0, 0), (0, 0, 0))
 
     def _make_object(self, spec):
         p = self._p
@@ -198,13 +269,16 @@ class BulletBackend(Backend):
             p.resetJointState(self._gripper, q_index, 0.0, 0.0)
         for q_index, q in zip(self._mount, self.mount_home):
             p.resetJointState(self._gripper, q_index, q, 0.0)
+        if self._arm is not None:
+            self._arm.reset(self.mount_home)
+            self._place_arm(palm_too=True)
         for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
             self.set_object_pose(name, xyz, quat)
         self._torques = [0.0] * 4
         self._position_targets = None
         self._substeps = None  # step() sets the engine's substeps on its first call
         self._command_motors((0.0,) * 4, (0.0,) * 4)
-        self.set_mount_velocities((0.0,) * len(self._mount), self._mount_limits)
+        self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
         self._steps = 0
         self._read_state()
 
@@ -222,30 +296,56 @@ class BulletBackend(Backend):
         # builds a partial on every call (~1 us each).
         cid = self._p._client
         g = self._gripper
-        if n != self._substeps:
-            self._substeps = n
-            pybullet.setPhysicsEngineParameter(fixedTimeStep=n * self.timestep, numSubSteps=n,
-                                               physicsClientId=cid)
+        calls, substeps = (n, 1) if self._arm is not None else (1, n)
+        if substeps != self._substeps:
+            self._substeps = substeps
+            pybullet.setPhysicsEngineParameter(fixedTimeStep=substeps * self.timestep,
+                                               numSubSteps=substeps, physicsClientId=cid)
             self._send_motors()
             self._mount_sent = None
         self._aim_position_servo()
         q, rates, extra = self._q, self._rates, self._torques
         springs = [extra[i] + spring_torque(q[i], rates[i]) for i in range(4)]
-        pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
-                                           forces=springs, physicsClientId=cid)
         mount = self._mount_command
-        if mount != self._mount_sent:  # forces over the substeps: see _send_motors
-            self._mount_sent = mount
-            pybullet.setJointMotorControlArray(g, self._mount, pybullet.VELOCITY_CONTROL,
-                                               targetVelocities=mount[0],
-                                               forces=[f / n for f in mount[1]],
-                                               physicsClientId=cid)
-        pybullet.stepSimulation(physicsClientId=cid)
+        if self._arm is not None:
+            self._step_on_arm(n, springs)
+        else:
+            if mount != self._mount_sent:  # forces over the substeps: see _send_motors
+                self._mount_sent = mount
+                pybullet.setJointMotorControlArray(g, self._mount, pybullet.VELOCITY_CONTROL,
+                                                   targetVelocities=mount[0],
+                                                   forces=[f / n for f in mount[1]],
+                                                   physicsClientId=cid)
+            pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
+                                               forces=springs, physicsClientId=cid)
+            pybullet.stepSimulation(physicsClientId=cid)
         self._steps += n
         self._read_state()
         if self._objects:  # first: a thrown object is the cause when fingers blow up too
             self.check_objects()
         self.check_finite(self._q, self._qd)
+
+    def _step_on_arm(self, n, springs):
+        """n substeps with the arm moving as commanded: its links placed once, at the
+        period's end; the flange's target moved along the palm's path every substep."""
+        cid, g, arm = self._p._client, self._gripper, self._arm
+        (x0, y0, z0), q0 = arm.tip_pose()
+        arm.command(self._mount_command[0])
+        arm.advance(n * self.timestep)
+        (x1, y1, z1), q1 = arm.tip_pose()
+        moving = (x0, y0, z0, q0) != (x1, y1, z1, q1)
+        if moving:
+            self._place_arm(palm_too=False)
+        for k in range(1, n + 1):
+            if moving and k < n:  # (the period's end was set by _place_arm)
+                f = k / n
+                pybullet.changeConstraint(
+                    self._flange, (x0 + f * (x1 - x0), y0 + f * (y1 - y0), z0 + f * (z1 - z0)),
+                    pybullet.getQuaternionSlerp(q0, q1, f), maxForce=_FLANGE_FORCE,
+                    physicsClientId=cid)
+            pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
+                                               forces=springs, physicsClientId=cid)
+            pybullet.stepSimulation(physicsClientId=cid)
 
     def _read_state(self):
         s = pybullet.getJointStates(self._gripper, self._state_joints,
@@ -256,8 +356,11 @@ class BulletBackend(Backend):
         # call's time step (n dt): n times too small at n substeps. Same for contacts.
         n = self._substeps or 1
         self._efforts = (n * s[0][3], n * s[1][3], n * s[2][3], n * s[3][3])
-        self._mount_q = tuple(m[0] for m in s[4:])
-        self._mount_qd = tuple(m[1] for m in s[4:])
+        if self._arm is not None:
+            self._mount_q, self._mount_qd = self._arm.positions, self._arm.velocities
+        else:
+            self._mount_q = tuple(m[0] for m in s[4:])
+            self._mount_qd = tuple(m[1] for m in s[4:])
 
     # --- gripper ------------------------------------------------------------
     def joint_positions(self):
@@ -326,10 +429,23 @@ class BulletBackend(Backend):
     def set_mount_velocities(self, velocities, max_forces):
         self._mount_command = (tuple(velocities), tuple(max_forces))  # sent by step()
 
+    def flange_load(self):
+        if self._arm is None:
+            return None
+        # The constraint's force and torque on the gripper (world, about the palm's
+        # origin, its pivot), last substep; the flange carries the opposite.
+        f = self._p.getConstraintState(self._flange)
+        return tuple(-v for v in f[:3]), tuple(-v for v in f[3:6])
+
     def _link_pose(self, link):
+        if self._arm is not None and link not in self._links:
+            return self._arm.link_poses()[link]
         i = self._links[link]
         if i < 0:
-            return self._p.getBasePositionAndOrientation(self._gripper)
+            pose = self._p.getBasePositionAndOrientation(self._gripper)
+            if self._arm is not None:  # a floating base's pose is its inertial frame's
+                pose = self._p.multiplyTransforms(*pose, *self._palm_in_com)
+            return pose
         s = self._p.getLinkState(self._gripper, i, computeForwardKinematics=True)
         return s[4], s[5]
 
@@ -380,6 +496,9 @@ class PoseRenderer:
         p = b.client
         for j, q in zip(b._joints + b._mount, tuple(joints) + tuple(mount)):
             p.resetJointState(b._gripper, j, q)
+        if b._arm is not None:
+            b._arm.reset(mount)
+            b._place_arm(palm_too=True)
         for name, (xyz, quat) in objects.items():
             b.set_object_pose(name, xyz, quat)
         view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2)

@@ -30,7 +30,8 @@ from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import distance_from_fraction
-from sake_sim.mounts import DEFAULT_MOUNT
+from sake_sim.mounts import ARMS, DEFAULT_MOUNT
+from sake_sim.mounts.prescribed import PrescribedArm
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: The collision detector per gripper shape. CHOSEN by measurement (urdf/README.md):
@@ -67,15 +68,17 @@ def _detector(name):
                      % (name, ", ".join(COLLISION_DETECTORS)))
 
 
-def parse_urdf(path):
-    """The gripper's Skeleton from one of its URDFs, root welded to the world.
+def parse_urdf(path, free=False):
+    """The gripper's Skeleton from one of its URDFs, root welded to the world (or on
+    a free joint: ``free``).
 
     Meshes named relative to the URDF resolve from its place; package://sake_sim/...
     (robot_description) through DART's package resource retriever, given this
     checkout (or install space) as the package's directory."""
     loader = dart.utils.DartLoader()
     opts = dart.utils.DartLoaderOptions()
-    opts.mDefaultRootJointType = dart.utils.DartLoaderRootJointType.FIXED
+    opts.mDefaultRootJointType = (dart.utils.DartLoaderRootJointType.FLOATING if free
+                                  else dart.utils.DartLoaderRootJointType.FIXED)
     loader.setOptions(opts)
     loader.addPackageDirectory(build_urdf.PACKAGE, os.path.dirname(build_urdf.URDF_DIR))
     g = loader.parseSkeleton(path)
@@ -126,6 +129,7 @@ class DartBackend(Backend):
             _detector(collision_detector)  # raises with the list of choices
         self.collision_detector = collision_detector
         self._world = None
+        self._arm = None  # the prescribed arm under an arm mount (mounts.ARMS)
 
     # --- life cycle ---------------------------------------------------------
     def load(self, scene):
@@ -137,17 +141,28 @@ class DartBackend(Backend):
         w.getConstraintSolver().setCollisionDetector(detector)
         self._world = w
 
-        g = parse_urdf(self.urdf_path)
-        g.getRootJoint().setTransformFromParentBodyNode(_iso(self.place_mount(scene)))
+        root = self.place_mount(scene)
+        if self.mount in ARMS:
+            # The gripper on its own free joint, its palm's motion prescribed (VELOCITY,
+            # commanded by _step_on_arm); the arm immobile, moved each period.
+            self._arm = PrescribedArm(self.urdf_path, names.PALM_LINK, root)
+            g = parse_urdf(build_urdf.flange_gripper_urdf_path(self.model), free=True)
+            g.getRootJoint().setActuatorType(dart.dynamics.ActuatorType.VELOCITY)
+        else:
+            g = parse_urdf(self.urdf_path)
+            g.getRootJoint().setTransformFromParentBodyNode(_iso(root))
         g.enableSelfCollisionCheck()
         g.disableAdjacentBodyCheck()
         self._gripper = g
         self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
         dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
-        self._mount_dofs = [dof_names.index(j) for j in self.mount_joints]
+        self._mount_dofs = [dof_names.index(j) for j in self.mount_joints if j in dof_names]
+        self._root_dofs = list(range(6)) if self._arm is not None else []
         self._pick_fingers = operator.itemgetter(*self._dof_index)  # a DOF list -> 4-tuple
-        self._command_dofs = self._mount_dofs + self._dof_index  # one setCommands per step
+        # One setCommands per step: the mount's motors (or the palm's twist on an arm),
+        # then the fingers'.
+        self._command_dofs = self._mount_dofs + self._root_dofs + self._dof_index
         self._commands = np.zeros(len(self._command_dofs))
         for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
             rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
@@ -178,7 +193,7 @@ class DartBackend(Backend):
         # fingers: a real arm's joints have a torque limit.
         self._mount_limits = []
         self._servo_mount_dofs = []
-        for name, dof in zip(self.mount_joints, self._mount_dofs):
+        for name, dof in zip([j for j in self.mount_joints if j in dof_names], self._mount_dofs):
             j = g.getJoint(name)
             revolute = isinstance(j, dart.dynamics.RevoluteJoint)
             j.setActuatorType(dart.dynamics.ActuatorType.SERVO if revolute
@@ -197,14 +212,25 @@ class DartBackend(Backend):
         gripper = set(names.GRIPPER_LINKS + names.SENSORS)
         mount_links = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())
                        if g.getBodyNode(i).getName() not in gripper]
+        if self._arm is not None:
+            arm = parse_urdf(build_urdf.arm_urdf_path())
+            arm.getRootJoint().setTransformFromParentBodyNode(_iso(root))
+            arm.setMobile(False)
+            w.addSkeleton(arm)
+            self._arm_skeleton = arm
+            mount_links = [arm.getBodyNode(i) for i in range(arm.getNumBodyNodes())]
         for bn in mount_links:
             self._box_collision(bn)
         # getCollisionOption() is a copy, but its filter is the solver's own (shared).
         solver_filter = w.getConstraintSolver().getCollisionOption().collisionFilter
         self._welded_root = None
         if any(bn.getNumShapeNodes() for bn in mount_links):
-            self._welded_root = g.getRootBodyNode()  # its contacts with the floor do nothing
+            # its contacts with the floor do nothing
+            self._welded_root = (self._arm_skeleton if self._arm is not None
+                                 else g).getRootBodyNode()
             others = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())]
+            if self._arm is not None:
+                others += mount_links
             for a in mount_links:
                 for b in others:
                     if a is not b:
@@ -339,7 +365,12 @@ class DartBackend(Backend):
     def reset(self, seed=0):
         g = self._gripper
         q0 = np.zeros(g.getNumDofs())
-        q0[self._mount_dofs] = self.mount_home
+        if self._arm is None:
+            q0[self._mount_dofs] = self.mount_home
+        else:
+            self._arm.reset(self.mount_home)
+            self._arm_skeleton.setPositions(np.array(self._arm.positions))
+            q0[:6] = dart.dynamics.FreeJoint.convertToPositions(_iso(*self._arm.tip_pose()))
         g.setPositions(q0)
         g.setVelocities(np.zeros(g.getNumDofs()))
         g.resetCommands()
@@ -356,7 +387,7 @@ class DartBackend(Backend):
         for j in self._finger_joints:
             j.setLimitEnforcement(True)
         self._command_motors((0.0,) * 4, (0.0,) * 4)
-        self.set_mount_velocities((0.0,) * len(self._mount_dofs), self._mount_limits)
+        self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
         self._read_state()
 
     def close(self):
@@ -371,10 +402,14 @@ class DartBackend(Backend):
             self._aim_position_servo()
         g = self._gripper
         velocities, limits = self._motors
-        commands = self._commands  # the mount's motors, then the four finger motors
-        k = len(self._mount_dofs)
-        commands[:k] = self._mount_command
-        commands[k:] = velocities
+        commands = self._commands  # the mount's motors (or palm twist), then the fingers'
+        if self._arm is not None:
+            commands[:6] = self._advance_arm(n)
+            commands[6:] = velocities
+        else:
+            k = len(self._mount_dofs)
+            commands[:k] = self._mount_command
+            commands[k:] = velocities
         g.setCommands(self._command_dofs, commands)
         if limits != self._motor_limits:
             self._motor_limits = limits
@@ -393,6 +428,24 @@ class DartBackend(Backend):
         if self._objects:  # first: a thrown object is the cause when fingers blow up too
             self.check_objects()
         self.check_finite(self._q, self._qd)
+
+    def _advance_arm(self, n):
+        """Moves the prescribed arm on by the period of n steps (the immobile arm's links
+        placed at its end) and returns the palm's velocity over it: the free root's
+        (angular, then linear of the palm's origin, both in the world frame, as DART
+        6.20's FreeJoint takes them) that carries the palm from where it is onto the
+        flange's pose at the period's end (closing any lag)."""
+        arm = self._arm
+        arm.command(self._mount_command)
+        arm.advance(n * self.timestep)
+        self._arm_skeleton.setPositions(np.array(arm.positions))
+        here = self._gripper.getRootBodyNode().getWorldTransform()
+        there = _iso(*arm.tip_pose())
+        turn = dart.math.Isometry3()
+        turn.set_rotation(there.rotation() @ here.rotation().T)
+        out = dart.dynamics.FreeJoint.convertToPositions(turn)  # rotation vector, 0
+        out[3:] = there.translation() - here.translation()
+        return out / (n * self.timestep)
 
     def _update_stops(self, velocities):
         """Lifts the stop of a joint whose motor drives it off that stop (DART would skip
@@ -415,8 +468,11 @@ class DartBackend(Backend):
         qd = self._gripper.getVelocities().tolist()
         self._q = self._pick_fingers(q)
         self._qd = self._pick_fingers(qd)
-        self._mount_q = tuple(q[i] for i in self._mount_dofs)
-        self._mount_qd = tuple(qd[i] for i in self._mount_dofs)
+        if self._arm is not None:
+            self._mount_q, self._mount_qd = self._arm.positions, self._arm.velocities
+        else:
+            self._mount_q = tuple(q[i] for i in self._mount_dofs)
+            self._mount_qd = tuple(qd[i] for i in self._mount_dofs)
 
     # --- gripper ------------------------------------------------------------
     def joint_positions(self):
@@ -519,7 +575,30 @@ class DartBackend(Backend):
                 self._gripper.setForceLowerLimits(self._servo_mount_dofs, -f)
                 self._gripper.setForceUpperLimits(self._servo_mount_dofs, f)
 
+    def flange_load(self):
+        if self._arm is None:
+            return None
+        # Quasi-static: the gripper's weight and the contact forces on it, about the
+        # palm's origin (a prescribed joint's getForces() is not its load in DART 6.20;
+        # the gripper's own inertia, 0.4 kg at the arm's accelerations, is left out).
+        g = self._gripper
+        origin = g.getRootBodyNode().getWorldTransform().translation()
+        com = g.getCOM()
+        force = np.array([0.0, 0.0, g.getMass() * P.GRAVITY])
+        torque = np.cross(com - origin, force)
+        links = set(names.GRIPPER_LINKS)
+        for c in self._world.getLastCollisionResult().getContacts():
+            for obj, sign in ((c.collisionObject1, 1.0), (c.collisionObject2, -1.0)):
+                bn = obj.getShapeFrame().asShapeNode().getBodyNodePtr()
+                if bn.getSkeleton() is g and bn.getName() in links:
+                    f = sign * np.asarray(c.force)  # Contact.force acts on object 1
+                    force = force + f
+                    torque = torque + np.cross(np.asarray(c.point) - origin, f)
+        return tuple(float(v) for v in force), tuple(float(v) for v in torque)
+
     def _link_pose(self, link):
+        if self._arm is not None and self._gripper.getBodyNode(link) is None:
+            return self._arm.link_poses()[link]
         T = self._gripper.getBodyNode(link).getWorldTransform()
         return tuple(float(x) for x in T.translation()), _quat(T.rotation())
 

@@ -14,6 +14,10 @@ mount assumes how the palm moves.
 """
 MOUNTS = ("lift", "gantry", "iiwa")
 DEFAULT_MOUNT = "lift"
+#: The mounts that are arms: the engines move their joints as prescribed (exactly
+#: as commanded, sake_sim.mounts.prescribed) and hold the gripper as a body of its
+#: own on the flange; the Cartesian mounts are joints of the gripper's body.
+ARMS = ("iiwa",)
 
 
 def check_mount(name):

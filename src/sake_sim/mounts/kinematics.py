@@ -3,13 +3,17 @@
 The URDF's chain from a root link to a tip link becomes a KDL chain (what ROS's
 kdl_parser does; kdl_parser_py is not in Debian); forward kinematics and
 inverse kinematics are KDL's solvers (ChainFkSolverPos_recursive,
-ChainIkSolverPos_NR_JL), not ours.
+ChainIkSolverPos_NR_JL), not ours; so are the links' frames along the chain and
+the joint torques a motion and a load at the tip need (ChainIdSolver_RNE, over
+the URDF's link inertias).
 """
 import functools
 import math
 import xml.etree.ElementTree as ET
 
 import PyKDL as KDL
+
+from sake_sim.gripper import params as P
 
 #: IK: KDL's Newton-Raphson position solver within the joints' limits
 #: (ChainIkSolverPos_NR_JL over the pseudo-inverse velocity solver), which weighs
@@ -19,6 +23,8 @@ import PyKDL as KDL
 #: default and left the palm tilted by up to 0.9 deg; its weighted form crashes in
 #: the Python binding.)
 IK_TOLERANCE = 1e-6
+#: Gravity along the chain root's z, m/s^2 (an arm's base stands upright: params).
+GRAVITY = P.GRAVITY
 IK_ITERATIONS = 100
 
 
@@ -31,10 +37,28 @@ def _frame(origin):
     return KDL.Frame(KDL.Rotation.RPY(*rpy), KDL.Vector(*xyz))
 
 
+def _inertia(link):
+    """A URDF link's <inertial> as KDL's RigidBodyInertia (zero without one)."""
+    inertial = link.find("inertial") if link is not None else None
+    if inertial is None:
+        return KDL.RigidBodyInertia()
+    origin = inertial.find("origin")
+    if origin is not None and any(float(v) for v in origin.get("rpy", "0 0 0").split()):
+        raise ValueError("link %s: an inertial frame turned from the link's is not supported"
+                         % link.get("name"))
+    m = float(inertial.find("mass").get("value"))
+    i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+    # RigidBodyInertia(m, c, Ic): Ic about the centre of mass c, in the link's axes.
+    return KDL.RigidBodyInertia(m, _frame(origin).p, KDL.RotationalInertia(
+        i["ixx"], i["iyy"], i["izz"], i["ixy"], i["ixz"], i["iyz"]))
+
+
 def chain_from_urdf(path, root, tip, text=None):
     """(KDL.Chain, [movable joint names], [(lower, upper)]) from ``root`` to ``tip`` of
-    the URDF file ``path`` (or the URDF ``text``, e.g. robot_description)."""
+    the URDF file ``path`` (or the URDF ``text``, e.g. robot_description); each segment
+    carries its child link's inertia."""
     tree = ET.fromstring(text) if text is not None else ET.parse(path).getroot()
+    links = {l.get("name"): l for l in tree.findall("link")}
     joints = {j.find("child").get("link"): j for j in tree.findall("joint")}
     path_joints = []
     link = tip
@@ -58,7 +82,8 @@ def chain_from_urdf(path, root, tip, text=None):
             lim = j.find("limit")
             limits.append((float(lim.get("lower")), float(lim.get("upper")))
                           if lim is not None and kind != "continuous" else (-math.inf, math.inf))
-        chain.addSegment(KDL.Segment(j.find("child").get("link"), joint, f))
+        child = j.find("child").get("link")
+        chain.addSegment(KDL.Segment(child, joint, f, _inertia(links.get(child))))
     return chain, names, limits
 
 
@@ -70,6 +95,7 @@ class Kinematics:
         self.chain, self.joints, self.limits = chain_from_urdf(path, root, tip, text)
         self._n = self.chain.getNrOfJoints()
         self._fk = KDL.ChainFkSolverPos_recursive(self.chain)
+        self._id = KDL.ChainIdSolver_RNE(self.chain, KDL.Vector(0.0, 0.0, GRAVITY))
         self._ik_velocity = KDL.ChainIkSolverVel_pinv(self.chain)
         lower, upper = KDL.JntArray(self._n), KDL.JntArray(self._n)
         for i, (lo, hi) in enumerate(self.limits):
@@ -82,6 +108,37 @@ class Kinematics:
         for i, v in enumerate(q):
             a[i] = v
         return a
+
+    def link_poses(self, q):
+        """(link name, position, quaternion (x, y, z, w)) of every link along the chain
+        after the root, root to tip, for joint angles ``q``."""
+        a, out = self._array(q), []
+        for k in range(self.chain.getNrOfSegments()):
+            f = KDL.Frame()
+            self._fk.JntToCart(a, f, k + 1)
+            out.append((self.chain.getSegment(k).getName(), (f.p[0], f.p[1], f.p[2]),
+                        f.M.GetQuaternion()))
+        return out
+
+    def torques(self, q, qd, qdd, force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0)):
+        """Joint torques (N m) the motion q, qd, qdd needs under gravity (world -z along
+        the root's z) with a load on the tip: ``force`` (N) and ``torque`` (N m, about
+        the tip frame's origin), both in the root's frame, acting on the tip."""
+        f = KDL.Frame()
+        n_seg = self.chain.getNrOfSegments()
+        self._fk.JntToCart(self._array(q), f, n_seg)
+        # RNE takes each segment's external wrench in that segment's frame.
+        load = f.M.Inverse() * KDL.Wrench(KDL.Vector(*force), KDL.Vector(*torque))
+        wrenches = [KDL.Wrench() for _ in range(n_seg - 1)] + [load]
+        out = KDL.JntArray(self._n)
+        self._id.CartToJnt(self._array(q), self._array(qd), self._array(qdd), wrenches, out)
+        return tuple(out[i] for i in range(self._n))
+
+    def forward_pose(self, q):
+        """(position (x, y, z), quaternion (x, y, z, w)) of the tip for joint angles q."""
+        f = KDL.Frame()
+        self._fk.JntToCart(self._array(q), f)
+        return (f.p[0], f.p[1], f.p[2]), f.M.GetQuaternion()
 
     def forward(self, q):
         """(position (x, y, z), rotation rows) of the tip for joint angles ``q``."""
