@@ -243,3 +243,74 @@ def test_the_iiwa_grasps_lifts_holds_and_shakes_the_can(iiwa_trials, engine):
     assert m["mount"] == "iiwa"
     assert m["held"] and m["lifted_mm"] > 80.0 and m["released"]
     assert m["slip_mm"] < 10.0 and m["creep_mm"] < 5.0 and m["tilt_deg"] < 20.0
+
+
+def test_the_arm_moves_as_prescribed_and_the_gripper_rides_its_flange(engine):
+    """The engines move the arm's joints exactly as commanded (mounts.prescribed): the
+    palm the engine simulates sits where the arm's kinematics put the flange."""
+    b, c = make(engine, "iiwa")
+    c.move_palm(0.05, -0.1, 0.08)
+    for _ in range(150):
+        c.step()
+    kin = iiwa.kinematics_of(b.urdf_path)
+    p, _ = kin.forward(b.mount_positions())
+    expected = tuple(a + o for a, o in zip(p, iiwa.BASE_POSITION))
+    assert b.link_pose(names.PALM_LINK)[0] == pytest.approx(expected, abs=1e-3)
+    link7 = kin.link_poses(b.mount_positions())[6]
+    assert link7[0] == "iiwa_link_7"
+    assert b.link_pose("iiwa_link_7")[0] == pytest.approx(
+        tuple(a + o for a, o in zip(link7[1], iiwa.BASE_POSITION)), abs=1e-6)
+
+
+def test_the_flange_carries_the_gripper_and_the_lifted_can(engine):
+    b, c = make(engine, "iiwa", "soup_can")
+    c.run(0.2)
+    force, _ = b.flange_load()
+    gripper = P.PALM_MASS + 4 * P.FINGER_LINK_MASS
+    assert force[2] == pytest.approx(gripper * P.GRAVITY, rel=0.02)
+    c.command(Goal.from_percent(0.0, 100.0))
+    c.run(2.0)
+    c.lift_to(0.1)
+    c.run(2.0)
+    assert b.object_pose("soup_can")[0][2] > 0.09  # held
+    can = b.scene.objects[0].mass
+    force, _ = b.flange_load()
+    assert force[2] == pytest.approx((gripper + can) * P.GRAVITY, rel=0.1)
+    assert c.mount.overload is None
+
+
+class _StubArm:
+    """Pure logic: a backend with the arm's URDF at home and a chosen flange load."""
+    name, mount = "stub", "iiwa"
+
+    def __init__(self, load):
+        self.urdf_path = build_urdf.sim_urdf("boxes", "iiwa")
+        self.mount_joints = iiwa.JOINTS
+        self.mount_home = iiwa.HOME_SEED
+        self.load, self.sent = load, None
+
+    def mount_positions(self):
+        return self.mount_home
+
+    def flange_load(self):
+        return self.load
+
+    def set_mount_velocities(self, v, forces):
+        self.sent = tuple(v)
+
+
+def test_a_speed_change_is_scaled_to_kukas_torques_and_an_unholdable_load_stops_the_arm():
+    b = _StubArm(((0.0, 0.0, -10.0), (0.0, 0.0, 0.0)))
+    m = iiwa.IiwaMount(b)
+    # A2 from rest to -1.4 rad/s in a period, against gravity: ~385 N m at home.
+    jump = [0.0, -1.4, 0.0, 0.0, 0.0, 0.0, 0.0]
+    v = m._within_torque_limits(b.mount_home, jump)
+    assert -1.4 < v[1] < -0.5  # it would need more than KUKA's 320 N m: accelerated less
+    qdd = [x / P.CONTROL_PERIOD for x in v]
+    tau = m.dynamics.torques(b.mount_home, [0.0] * 7, qdd, (0.0, 0.0, -10.0), (0.0, 0.0, 0.0))
+    assert max(abs(t) / lim for t, lim in zip(tau, iiwa.JOINT_TORQUE_LIMITS)) \
+        == pytest.approx(1.0, abs=0.01)
+    assert m.overload is None
+    b.load = ((0.0, 0.0, -2000.0), (0.0, 0.0, 0.0))  # 200 kg at the flange
+    assert m._within_torque_limits(b.mount_home, jump) == [0.0] * 7
+    assert "iiwa_joint_4 needs" in m.overload and "over KUKA's 176 N m" in m.overload

@@ -1,9 +1,16 @@
 """The KUKA LBR iiwa 14 R820 carrying the gripper on its flange (the seed paper's arm).
 
 Its joints follow their commands as the real arm's position control does: each
-joint's velocity motor runs at the reference's speed plus its error over
+joint runs at the reference's speed plus its error over
 POSITION_SERVO_TIME_CONSTANT (stiff: the error decays in 20 ms), within KUKA's
-joint speed and torque limits. A palm move (move_palm) is a straight line in
+joint speed and torque limits. The engines move the joints exactly as commanded
+(mounts.prescribed), so the torque limits are kept here: each period the
+torques the commanded motion needs (KDL's inverse dynamics over the arm's link
+inertias, with the gripper's load on the flange as the engine reports it) are
+checked against KUKA's, and a speed change that would need more is scaled down
+to what the limits allow, as a torque-limited servo accelerates; a load the
+limits cannot even hold still stops the arm (``overload``), as the iiwa's own
+monitoring stops it. A palm move (move_palm) is a straight line in
 the world at the lift's speed, minimum jerk, the palm's orientation held, each
 period's joint targets by inverse kinematics (sake_sim.mounts.kinematics, KDL);
 a joint trajectory (the FollowJointTrajectory server) drives the joints
@@ -71,7 +78,13 @@ class IiwaMount(Mount):
             raise ValueError("the iiwa mount has the joints %s, but the loaded model declares %s"
                              % (JOINTS, self.joints))
         self.kinematics = kinematics_of(backend.urdf_path)
+        #: The arm without the gripper (to link 7): its inverse dynamics, the gripper
+        #: entering as its load on the flange.
+        self.dynamics = kinematics.for_urdf(backend.urdf_path, LINKS[0], LINKS[-1])
+        #: Why the arm stopped under a load its torque limits cannot hold; None if not.
+        self.overload = None
         q = backend.mount_positions()
+        self._velocities = (0.0,) * len(q)  # what the last period commanded
         self._targets = list(q)
         self._feed = [0.0] * len(q)
         self._forces = list(JOINT_TORQUE_LIMITS)
@@ -115,6 +128,7 @@ class IiwaMount(Mount):
             r.retarget(g, t, max_speed=PALM_SPEED, min_duration=duration)
         self._seed = self.backend.mount_positions()
         self._trajectory = None
+        self.overload = None
         self.moving = True
         self.stalled = None
         return goal
@@ -124,6 +138,7 @@ class IiwaMount(Mount):
         joint positions and velocities, and ``finished(t)``), ending any palm move."""
         self._trajectory = trajectory
         self.moving = False
+        self.overload = None
 
     def reference(self, t):
         """The joints' reference (positions, velocities) now: a running trajectory's,
@@ -180,9 +195,47 @@ class IiwaMount(Mount):
 
     def _servo(self):
         tc = P.POSITION_SERVO_TIME_CONSTANT
+        q = self.backend.mount_positions()
         v = []
-        for limit, target, feed, q in zip(JOINT_SPEED_LIMITS, self._targets, self._feed,
-                                          self.backend.mount_positions()):
-            s = feed + (target - q) / tc
+        for limit, target, feed, p in zip(JOINT_SPEED_LIMITS, self._targets, self._feed, q):
+            s = feed + (target - p) / tc
             v.append(max(-limit, min(limit, s)))
+        v = self._within_torque_limits(q, v)
+        self._velocities = tuple(v)
         self.backend.set_mount_velocities(v, self._forces)
+
+    def _within_torque_limits(self, q, v):
+        """The period's velocities, their change from the last period's scaled down so
+        that no joint needs more than KUKA's torque (the torque is affine in the
+        acceleration: bias + M qdd); all zero, and ``overload`` set, when the bias
+        alone (gravity, the gripper's load, the motion's velocity terms) is over."""
+        load = self.backend.flange_load()
+        if load is None:
+            return v
+        force, torque = load
+        palm = self._world(self.kinematics.forward(q)[0])
+        link7 = self._world(self.dynamics.forward(q)[0])
+        arm = [a - b for a, b in zip(palm, link7)]  # the load's moment about link 7
+        torque = tuple(t + c for t, c in zip(torque, _cross(arm, force)))
+        period = P.CONTROL_PERIOD
+        v0 = self._velocities
+        qdd = [(b - a) / period for a, b in zip(v0, v)]
+        bias = self.dynamics.torques(q, v0, [0.0] * len(q), force, torque)
+        if any(abs(b) > limit for b, limit in zip(bias, JOINT_TORQUE_LIMITS)):
+            worst = max(range(len(q)), key=lambda i: abs(bias[i]) / JOINT_TORQUE_LIMITS[i])
+            self.overload = ("%s needs %.0f N m to hold, over KUKA's %.0f N m" % (
+                JOINTS[worst], abs(bias[worst]), JOINT_TORQUE_LIMITS[worst]))
+            self.stop()
+            return [0.0] * len(q)
+        if not any(qdd):
+            return v
+        full = self.dynamics.torques(q, v0, qdd, force, torque)
+        scale = 1.0
+        for b, t, limit in zip(bias, full, JOINT_TORQUE_LIMITS):
+            if abs(t) > limit:  # b + s (t - b) reaches +-limit at s
+                scale = min(scale, ((limit if t > 0 else -limit) - b) / (t - b))
+        return [a + scale * (b - a) for a, b in zip(v0, v)]
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])

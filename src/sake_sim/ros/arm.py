@@ -122,6 +122,9 @@ class ArmEndpoint:
             if self._mount is not self._following:  # a divergence reset the world
                 outcome = (JT.INVALID_GOAL, (g.faults[-1][1] if g.faults else
                                              "the simulation was reset"))
+            elif self._mount.overload is not None:  # stopped: its torques cannot hold
+                outcome = (JT.PATH_TOLERANCE_VIOLATED, "the arm stopped: %s"
+                           % self._mount.overload)
             else:
                 outcome = execution.update(b.time, b.mount_positions(), b.mount_velocities())
             if outcome is None:
