@@ -281,7 +281,7 @@ def test_the_flange_carries_the_gripper_and_the_lifted_can(engine):
 
 class _StubArm:
     """Pure logic: a backend with the arm's URDF at home and a chosen flange load."""
-    name, mount = "stub", "iiwa"
+    name, mount, time = "stub", "iiwa", 0.0
 
     def __init__(self, load):
         self.urdf_path = build_urdf.sim_urdf("boxes", "iiwa")
@@ -312,5 +312,6 @@ def test_a_speed_change_is_scaled_to_kukas_torques_and_an_unholdable_load_stops_
         == pytest.approx(1.0, abs=0.01)
     assert m.overload is None
     b.load = ((0.0, 0.0, -2000.0), (0.0, 0.0, 0.0))  # 200 kg at the flange
+    b.time = iiwa.LOAD_PERIOD  # read again
     assert m._within_torque_limits(b.mount_home, jump) == [0.0] * 7
     assert "iiwa_joint_4 needs" in m.overload and "over KUKA's 176 N m" in m.overload

@@ -154,6 +154,7 @@ class DartBackend(Backend):
         g.enableSelfCollisionCheck()
         g.disableAdjacentBodyCheck()
         self._gripper = g
+        self._gripper_links = frozenset(names.GRIPPER_LINKS)
         self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
         dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
@@ -370,6 +371,7 @@ class DartBackend(Backend):
         else:
             self._arm.reset(self.mount_home)
             self._arm_skeleton.setPositions(np.array(self._arm.positions))
+            self._palm_moving, self._palm_still = False, np.zeros(6)
             q0[:6] = dart.dynamics.FreeJoint.convertToPositions(_iso(*self._arm.tip_pose()))
         g.setPositions(q0)
         g.setVelocities(np.zeros(g.getNumDofs()))
@@ -436,8 +438,13 @@ class DartBackend(Backend):
         6.20's FreeJoint takes them) that carries the palm from where it is onto the
         flange's pose at the period's end (closing any lag)."""
         arm = self._arm
+        before = arm.positions
         arm.command(self._mount_command)
         arm.advance(n * self.timestep)
+        moved = arm.positions != before
+        if not (moved or self._palm_moving):  # at rest, the palm on the flange
+            return self._palm_still
+        self._palm_moving = moved  # one more period after a stop closes the lag
         self._arm_skeleton.setPositions(np.array(arm.positions))
         here = self._gripper.getRootBodyNode().getWorldTransform()
         there = _iso(*arm.tip_pose())
@@ -581,20 +588,26 @@ class DartBackend(Backend):
         # Quasi-static: the gripper's weight and the contact forces on it, about the
         # palm's origin (a prescribed joint's getForces() is not its load in DART 6.20;
         # the gripper's own inertia, 0.4 kg at the arm's accelerations, is left out).
+        # Plain floats: numpy's cross on 3-vectors costs ~10 us a call.
         g = self._gripper
-        origin = g.getRootBodyNode().getWorldTransform().translation()
-        com = g.getCOM()
-        force = np.array([0.0, 0.0, g.getMass() * P.GRAVITY])
-        torque = np.cross(com - origin, force)
-        links = set(names.GRIPPER_LINKS)
+        ox, oy, oz = g.getRootBodyNode().getWorldTransform().translation().tolist()
+        cx, cy, cz = g.getCOM().tolist()
+        fz = g.getMass() * P.GRAVITY
+        f = [0.0, 0.0, fz]
+        t = [(cy - oy) * fz, -(cx - ox) * fz, 0.0]
+        links = self._gripper_links
         for c in self._world.getLastCollisionResult().getContacts():
-            for obj, sign in ((c.collisionObject1, 1.0), (c.collisionObject2, -1.0)):
-                bn = obj.getShapeFrame().asShapeNode().getBodyNodePtr()
-                if bn.getSkeleton() is g and bn.getName() in links:
-                    f = sign * np.asarray(c.force)  # Contact.force acts on object 1
-                    force = force + f
-                    torque = torque + np.cross(np.asarray(c.point) - origin, f)
-        return tuple(float(v) for v in force), tuple(float(v) for v in torque)
+            n1 = c.collisionObject1.getShapeFrame().asShapeNode().getBodyNodePtr().getName()
+            n2 = c.collisionObject2.getShapeFrame().asShapeNode().getBodyNodePtr().getName()
+            sign = 1.0 if n1 in links else -1.0 if n2 in links else 0.0  # force on object 1
+            if not sign or (n1 in links and n2 in links):
+                continue
+            fx, fy, fz = (sign * v for v in c.force.tolist())
+            px, py, pz = c.point.tolist()
+            rx, ry, rz = px - ox, py - oy, pz - oz
+            f = [f[0] + fx, f[1] + fy, f[2] + fz]
+            t = [t[0] + ry * fz - rz * fy, t[1] + rz * fx - rx * fz, t[2] + rx * fy - ry * fx]
+        return tuple(f), tuple(t)
 
     def _link_pose(self, link):
         if self._arm is not None and self._gripper.getBodyNode(link) is None:

@@ -53,6 +53,10 @@ HOME_SEED = (0.0, 0.6, 0.0, -1.4, 0.0, 1.1, 0.0)
 PALM_ROTATION = ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (-1.0, 0.0, 0.0))
 #: Palm speed of a move, m/s: the lift's (CHOSEN: the same moves as on the lift).
 PALM_SPEED = P.LIFT_SPEED
+#: How often the torque check reads the gripper's load on the flange, s. CHOSEN: a
+#: load changes over a grasp's close or a lift (0.1-1 s); read every period it cost
+#: DART ~8 us a step (its contacts walked in Python), a tenth of the whole step.
+LOAD_PERIOD = 0.05
 
 
 def kinematics_of(urdf_path):
@@ -78,13 +82,16 @@ class IiwaMount(Mount):
             raise ValueError("the iiwa mount has the joints %s, but the loaded model declares %s"
                              % (JOINTS, self.joints))
         self.kinematics = kinematics_of(backend.urdf_path)
-        #: The arm without the gripper (to link 7): its inverse dynamics, the gripper
-        #: entering as its load on the flange.
-        self.dynamics = kinematics.for_urdf(backend.urdf_path, LINKS[0], LINKS[-1])
+        #: The arm's inverse dynamics to the palm with the gripper's palm massless: the
+        #: gripper enters as its load on the flange (Backend.flange_load).
+        self.dynamics = kinematics.for_urdf(backend.urdf_path, LINKS[0], PALM_LINK,
+                                            massless=(PALM_LINK,))
         #: Why the arm stopped under a load its torque limits cannot hold; None if not.
         self.overload = None
         q = backend.mount_positions()
         self._velocities = (0.0,) * len(q)  # what the last period commanded
+        self._load, self._load_time = None, 0.0  # the flange's load, when it was read
+        self._bias_of, self._bias = None, None  # the torques without acceleration, of what
         self._targets = list(q)
         self._feed = [0.0] * len(q)
         self._forces = list(JOINT_TORQUE_LIMITS)
@@ -209,18 +216,20 @@ class IiwaMount(Mount):
         that no joint needs more than KUKA's torque (the torque is affine in the
         acceleration: bias + M qdd); all zero, and ``overload`` set, when the bias
         alone (gravity, the gripper's load, the motion's velocity terms) is over."""
-        load = self.backend.flange_load()
-        if load is None:
+        now = self.backend.time
+        if self._load is None or now - self._load_time >= LOAD_PERIOD - 1e-9:
+            self._load, self._load_time = self.backend.flange_load(), now
+        if self._load is None:
             return v
-        force, torque = load
-        palm = self._world(self.kinematics.forward(q)[0])
-        link7 = self._world(self.dynamics.forward(q)[0])
-        arm = [a - b for a, b in zip(palm, link7)]  # the load's moment about link 7
-        torque = tuple(t + c for t, c in zip(torque, _cross(arm, force)))
+        force, torque = self._load
         period = P.CONTROL_PERIOD
         v0 = self._velocities
         qdd = [(b - a) / period for a, b in zip(v0, v)]
-        bias = self.dynamics.torques(q, v0, [0.0] * len(q), force, torque)
+        key = (q, v0, self._load)
+        if key != self._bias_of:  # at rest under a steady load: as last period
+            self._bias_of = key
+            self._bias = self.dynamics.torques(q, v0, [0.0] * len(q), force, torque)
+        bias = self._bias
         if any(abs(b) > limit for b, limit in zip(bias, JOINT_TORQUE_LIMITS)):
             worst = max(range(len(q)), key=lambda i: abs(bias[i]) / JOINT_TORQUE_LIMITS[i])
             self.overload = ("%s needs %.0f N m to hold, over KUKA's %.0f N m" % (
@@ -236,6 +245,3 @@ class IiwaMount(Mount):
                 scale = min(scale, ((limit if t > 0 else -limit) - b) / (t - b))
         return [a + scale * (b - a) for a, b in zip(v0, v)]
 
-
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])

@@ -53,10 +53,10 @@ def _inertia(link):
         i["ixx"], i["iyy"], i["izz"], i["ixy"], i["ixz"], i["iyz"]))
 
 
-def chain_from_urdf(path, root, tip, text=None):
+def chain_from_urdf(path, root, tip, text=None, massless=()):
     """(KDL.Chain, [movable joint names], [(lower, upper)]) from ``root`` to ``tip`` of
     the URDF file ``path`` (or the URDF ``text``, e.g. robot_description); each segment
-    carries its child link's inertia."""
+    carries its child link's inertia, but for the links in ``massless``."""
     tree = ET.fromstring(text) if text is not None else ET.parse(path).getroot()
     links = {l.get("name"): l for l in tree.findall("link")}
     joints = {j.find("child").get("link"): j for j in tree.findall("joint")}
@@ -83,7 +83,8 @@ def chain_from_urdf(path, root, tip, text=None):
             limits.append((float(lim.get("lower")), float(lim.get("upper")))
                           if lim is not None and kind != "continuous" else (-math.inf, math.inf))
         child = j.find("child").get("link")
-        chain.addSegment(KDL.Segment(child, joint, f, _inertia(links.get(child))))
+        inertia = KDL.RigidBodyInertia() if child in massless else _inertia(links.get(child))
+        chain.addSegment(KDL.Segment(child, joint, f, inertia))
     return chain, names, limits
 
 
@@ -91,8 +92,8 @@ class Kinematics:
     """Palm pose <-> joint angles of one chain (positions in the chain root's frame, m;
     rotations as 3x3 row lists)."""
 
-    def __init__(self, path, root, tip, text=None):
-        self.chain, self.joints, self.limits = chain_from_urdf(path, root, tip, text)
+    def __init__(self, path, root, tip, text=None, massless=()):
+        self.chain, self.joints, self.limits = chain_from_urdf(path, root, tip, text, massless)
         self._n = self.chain.getNrOfJoints()
         self._fk = KDL.ChainFkSolverPos_recursive(self.chain)
         self._id = KDL.ChainIdSolver_RNE(self.chain, KDL.Vector(0.0, 0.0, GRAVITY))
@@ -164,5 +165,5 @@ class Kinematics:
 
 
 @functools.lru_cache(maxsize=8)
-def for_urdf(path, root, tip):
-    return Kinematics(path, root, tip)
+def for_urdf(path, root, tip, massless=()):
+    return Kinematics(path, root, tip, massless=massless)

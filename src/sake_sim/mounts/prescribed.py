@@ -17,6 +17,12 @@ import xml.etree.ElementTree as ET
 
 from sake_sim.mounts import kinematics
 
+#: Commanded joint speeds below this count as at rest, rad/s. CHOSEN: such a joint
+#: moves < 1e-10 rad a period, far below KDL's IK tolerance (1e-6); a servo closing
+#: its last error exponentially commands such speeds for ever, and the engines then
+#: redo the arm's kinematics every period.
+STILL = 1e-9
+
 
 def root_link(urdf_path):
     """The URDF's root link (the one link that is no joint's child)."""
@@ -53,8 +59,8 @@ class PrescribedArm:
     def advance(self, duration):
         """Moves the joints ``duration`` s on at their commanded velocities; a joint that
         reaches its limit stops there."""
-        if not any(self._command):
-            self.velocities = self._command
+        if all(-STILL < w < STILL for w in self._command):
+            self.velocities = (0.0,) * len(self._command)
             return  # at rest: the poses stand
         q, v = [], []
         for p, w, (lo, hi) in zip(self.positions, self._command, self.kinematics.limits):
