@@ -91,7 +91,7 @@ class IiwaMount(Mount):
         q = backend.mount_positions()
         self._velocities = (0.0,) * len(q)  # what the last period commanded
         self._load, self._load_time = None, 0.0  # the flange's load, when it was read
-        self._bias_of, self._bias = None, None  # the torques without acceleration, of what
+        self._torques_of, self._torques = None, None  # the last inverse dynamics, of what
         self._targets = list(q)
         self._feed = [0.0] * len(q)
         self._forces = list(JOINT_TORQUE_LIMITS)
@@ -225,22 +225,24 @@ class IiwaMount(Mount):
         period = P.CONTROL_PERIOD
         v0 = self._velocities
         qdd = [(b - a) / period for a, b in zip(v0, v)]
-        key = (q, v0, self._load)
-        if key != self._bias_of:  # at rest under a steady load: as last period
-            self._bias_of = key
-            self._bias = self.dynamics.torques(q, v0, [0.0] * len(q), force, torque)
-        bias = self._bias
-        if any(abs(b) > limit for b, limit in zip(bias, JOINT_TORQUE_LIMITS)):
-            worst = max(range(len(q)), key=lambda i: abs(bias[i]) / JOINT_TORQUE_LIMITS[i])
+        limits = JOINT_TORQUE_LIMITS
+        key = (q, v0, tuple(qdd), self._load)
+        if key != self._torques_of:  # at rest under a steady load: as last period
+            self._torques_of = key
+            self._torques = self.dynamics.torques(q, v0, qdd, force, torque)
+        full = self._torques
+        if all(-limit <= t <= limit for t, limit in zip(full, limits)):
+            return v  # (one inverse dynamics a period, the usual case)
+        bias = (self.dynamics.torques(q, v0, [0.0] * len(q), force, torque) if any(qdd)
+                else full)
+        if any(abs(b) > limit for b, limit in zip(bias, limits)):
+            worst = max(range(len(q)), key=lambda i: abs(bias[i]) / limits[i])
             self.overload = ("%s needs %.0f N m to hold, over KUKA's %.0f N m" % (
-                JOINTS[worst], abs(bias[worst]), JOINT_TORQUE_LIMITS[worst]))
+                JOINTS[worst], abs(bias[worst]), limits[worst]))
             self.stop()
             return [0.0] * len(q)
-        if not any(qdd):
-            return v
-        full = self.dynamics.torques(q, v0, qdd, force, torque)
         scale = 1.0
-        for b, t, limit in zip(bias, full, JOINT_TORQUE_LIMITS):
+        for b, t, limit in zip(bias, full, limits):
             if abs(t) > limit:  # b + s (t - b) reaches +-limit at s
                 scale = min(scale, ((limit if t > 0 else -limit) - b) / (t - b))
         return [a + scale * (b - a) for a, b in zip(v0, v)]
