@@ -20,7 +20,8 @@ class PickPlaceCheck(unittest.TestCase):
         joints = JointWatcher()
         start = rospy.wait_for_message(TOPIC, PoseStamped, 60).pose.position
         target = PickPlace("/ezgripper/main", "soup_can").run((0.0, 0.3, 0.0))
-        self.assertAlmostEqual(target[1] - start.y, 0.3, places=6)
+        # (0.1 mm: the can, read twice, may have settled by a micrometre in between)
+        self.assertAlmostEqual(target[1] - start.y, 0.3, delta=1e-4)
         rospy.sleep(1.0)  # sim time: the can settles
         end = rospy.wait_for_message(TOPIC, PoseStamped, 30).pose
         miss = math.hypot(end.position.x - target[0], end.position.y - target[1])

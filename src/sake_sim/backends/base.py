@@ -185,7 +185,9 @@ class Backend(abc.ABC):
     def set_mount_velocities(self, velocities, max_forces):
         """Each mount joint's motor drives it at ``velocities`` with at most ``max_forces``
         (N or N m); held until changed. ``reset`` holds every joint still at the model's
-        effort limit. An engine may drive a prismatic mount as prescribed motion (DART)."""
+        effort limit. An engine may drive a prismatic mount as prescribed motion (DART);
+        an arm's joints (mounts.ARMS) are prescribed on both, ``max_forces`` unused
+        there (the arm's mount keeps its torques: mounts.iiwa)."""
 
     def flange_load(self):
         """The gripper's load on an arm's flange (mounts.ARMS) over the last step:

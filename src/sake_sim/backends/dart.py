@@ -158,6 +158,7 @@ class DartBackend(Backend):
         self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
         dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
+        # (an arm's joints are not the gripper skeleton's: the arm is one of its own)
         self._mount_dofs = [dof_names.index(j) for j in self.mount_joints if j in dof_names]
         self._root_dofs = list(range(6)) if self._arm is not None else []
         self._pick_fingers = operator.itemgetter(*self._dof_index)  # a DOF list -> 4-tuple
@@ -187,28 +188,20 @@ class DartBackend(Backend):
             self._torque_axes.append(
                 (j.getChildBodyNode(), j.getTransformFromChildBodyNode().rotation() @ axis,
                  j.getParentBodyNode(), j.getTransformFromParentBodyNode().rotation() @ axis))
-        # Prismatic mount joints are velocity-driven (prescribed, not force-limited
-        # servos): with the SERVO actuator, DART's LCP let the palm sink at full lift
-        # speed whenever the fingers pressed on their joint limits (seen in a hard close).
-        # Revolute ones (an arm's) are SERVO motors within their torque limits, as the
-        # fingers: a real arm's joints have a torque limit.
+        # The gripper's own mount joints (a Cartesian mount's prismatic axes) are
+        # velocity-driven (prescribed, not force-limited servos): with the SERVO
+        # actuator, DART's LCP let the palm sink at full lift speed whenever the fingers
+        # pressed on their joint limits (seen in a hard close). An arm's joints are not
+        # in the gripper's skeleton (mounts.prescribed).
         self._mount_limits = []
-        self._servo_mount_dofs = []
-        for name, dof in zip([j for j in self.mount_joints if j in dof_names], self._mount_dofs):
+        for name in self.mount_joints:
+            if name not in dof_names:
+                continue
             j = g.getJoint(name)
-            revolute = isinstance(j, dart.dynamics.RevoluteJoint)
-            j.setActuatorType(dart.dynamics.ActuatorType.SERVO if revolute
-                              else dart.dynamics.ActuatorType.VELOCITY)
+            j.setActuatorType(dart.dynamics.ActuatorType.VELOCITY)
             j.setLimitEnforcement(True)
             j.setDampingCoefficient(0, 0.0)
             self._mount_limits.append(j.getForceUpperLimit(0))  # the URDF's effort
-            if revolute:
-                self._servo_mount_dofs.append(dof)
-                # As the fingers': a joint at its URDF speed limit (KUKA's) stayed pinned
-                # there with its servo skipped; the mount's servo keeps the speeds.
-                j.setVelocityLowerLimit(0, -P.DIVERGENCE_VELOCITY)
-                j.setVelocityUpperLimit(0, P.DIVERGENCE_VELOCITY)
-        self._mount_forces = None
         # The mount's links (an arm's) collide with the objects and the floor only.
         gripper = set(names.GRIPPER_LINKS + names.SENSORS)
         mount_links = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())
@@ -570,17 +563,9 @@ class DartBackend(Backend):
         return self._mount_qd
 
     def set_mount_velocities(self, velocities, max_forces):
-        # Prismatic mount joints are prescribed velocities (load): their force limits
-        # are not DART's to enforce; revolute ones are SERVO motors within them.
+        # The mount's joints are prescribed velocities (load), an arm's as well (step):
+        # their force limits are not DART's to enforce.
         self._mount_command = tuple(velocities)  # sent by step(), with the fingers'
-        if self._servo_mount_dofs:
-            forces = [f for f, d in zip(max_forces, self._mount_dofs)
-                      if d in self._servo_mount_dofs]
-            if forces != self._mount_forces:
-                self._mount_forces = forces
-                f = np.array(forces)
-                self._gripper.setForceLowerLimits(self._servo_mount_dofs, -f)
-                self._gripper.setForceUpperLimits(self._servo_mount_dofs, f)
 
     def flange_load(self):
         if self._arm is None:
