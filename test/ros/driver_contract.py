@@ -125,7 +125,9 @@ class DriverContract(unittest.TestCase):
         self.send(100.0, 100.0)
         first = actionlib.SimpleActionClient(ACTION, GripperCommandAction)
         first.wait_for_server(rospy.Duration(10))
-        first.send_goal(goal(0.0, 100.0))
+        # A slow close (10 %, ~7 s of sim time, as in test_09): at 100 % the unpaced node
+        # could finish it (~0.7 s of sim, tens of wall ms) before the second goal lands.
+        first.send_goal(goal(0.0, 10.0))
         end = rospy.Time.now() + rospy.Duration(10)
         while first.get_state() != GoalStatus.ACTIVE and rospy.Time.now() < end:
             rospy.sleep(0.005)  # preempt a goal that is really running
