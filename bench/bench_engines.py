@@ -7,8 +7,9 @@ while the gripper holds the lifted can:
                            (pybullet.stepSimulation / dartpy World.step), commands held;
   * engine, 10 ms calls  - the same steps as the stack makes them: one
                            stepSimulation with 10 substeps / ten World.step calls
-                           (on an arm, Bullet's stack makes ten 1 ms calls: the
-                           flange's target moves every substep);
+                           (on an arm that moves, Bullet's stack makes ten 1 ms
+                           calls: the flange's target moves every substep; here
+                           the arm holds still);
   * stack                - GripperController.step(): driver, min-jerk reference,
                            Algorithm 1, servo law, motor commands, proximity sensors
                            (those Algorithm 1 reads: the two tips' while holding),
@@ -36,7 +37,7 @@ from sake_sim.compare.trial import run_trial
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model.geometry import DEFAULT_MODEL, MODELS
-from sake_sim.mounts import ARMS, DEFAULT_MOUNT, MOUNTS
+from sake_sim.mounts import DEFAULT_MOUNT, MOUNTS
 from sake_sim.scenes.objects import scene_for
 
 
@@ -56,11 +57,6 @@ def engine_call(b, substeps):
     if b.name == "bullet":
         b.step(substeps)  # sets the engine's substeps (and scales the held motor forces)
         cid = b.client._client
-        if b.mount in ARMS and substeps > 1:  # one call per substep, as the stack's
-            def calls():
-                for _ in range(substeps):
-                    pybullet.stepSimulation(physicsClientId=cid)
-            return calls
         return lambda: pybullet.stepSimulation(physicsClientId=cid)
     w = b._world
     if substeps == 1:

@@ -27,9 +27,10 @@ Bullet knowledge kept here:
   static bodies moved each period to where its prescribed joints put them
   (mounts.prescribed); the gripper is a floating multibody whose palm a fixed
   constraint holds on the flange, the constraint's target moved every substep
-  (one ``stepSimulation`` call per substep, as a target held over a call's
-  substeps would jerk the palm once a period). The palm lags its target by
-  about 4 substeps of its motion (0.4 mm at 0.1 m/s).
+  (one ``stepSimulation`` call per substep while the arm moves, as a target held
+  over a call's substeps would jerk the palm once a period; one call of n
+  substeps while it is at rest). The palm lags its target by about 4 substeps
+  of its motion (0.4 mm at 0.1 m/s).
 * The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
   per sensor, and see only collision group 1 (objects and floor), never the
   gripper (group 2).
@@ -202,6 +203,10 @@ class BulletBackend(Backend):
         # base's inertial frame (pybullet's frame for a base).
         com, com_q = p.getDynamicsInfo(self._gripper, -1)[3:5]
         self._palm_in_com = p.invertTransform(com, com_q)
+        # The gripper's links and masses (its weight on the flange: flange_load).
+        self._finger_links = list(range(p.getNumJoints(self._gripper)))
+        self._link_masses = [p.getDynamicsInfo(self._gripper, j)[0]
+                             for j in [-1] + self._finger_links]
         self._palm_com = (com, com_q)
         self._flange = p.createConstraint(self._gripper, -1, -1, -1, p.JOINT_FIXED, (0, 0, 0),
                                           self._palm_in_com[0], (0, 0, 0),
@@ -296,7 +301,8 @@ class BulletBackend(Backend):
         # builds a partial on every call (~1 us each).
         cid = self._p._client
         g = self._gripper
-        calls, substeps = (n, 1) if self._arm is not None else (1, n)
+        path = self._advance_arm(n) if self._arm is not None else None
+        calls, substeps = (n, 1) if path is not None else (1, n)
         if substeps != self._substeps:
             self._substeps = substeps
             pybullet.setPhysicsEngineParameter(fixedTimeStep=substeps * self.timestep,
@@ -307,15 +313,20 @@ class BulletBackend(Backend):
         q, rates, extra = self._q, self._rates, self._torques
         springs = [extra[i] + spring_torque(q[i], rates[i]) for i in range(4)]
         mount = self._mount_command
-        if self._arm is not None:
-            self._step_on_arm(n, springs)
-        else:
-            if mount != self._mount_sent:  # forces over the substeps: see _send_motors
-                self._mount_sent = mount
-                pybullet.setJointMotorControlArray(g, self._mount, pybullet.VELOCITY_CONTROL,
-                                                   targetVelocities=mount[0],
-                                                   forces=[f / n for f in mount[1]],
-                                                   physicsClientId=cid)
+        if self._mount and mount != self._mount_sent:  # forces over the substeps: see
+            self._mount_sent = mount  # _send_motors
+            pybullet.setJointMotorControlArray(g, self._mount, pybullet.VELOCITY_CONTROL,
+                                               targetVelocities=mount[0],
+                                               forces=[f / n for f in mount[1]],
+                                               physicsClientId=cid)
+        for k in range(1, calls + 1):
+            if path is not None and k < calls:  # the palm's pose after substep k of n
+                (x0, y0, z0), q0, (x1, y1, z1), q1 = path
+                f = k / n
+                pybullet.changeConstraint(
+                    self._flange, (x0 + f * (x1 - x0), y0 + f * (y1 - y0), z0 + f * (z1 - z0)),
+                    pybullet.getQuaternionSlerp(q0, q1, f), maxForce=_FLANGE_FORCE,
+                    physicsClientId=cid)
             pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
                                                forces=springs, physicsClientId=cid)
             pybullet.stepSimulation(physicsClientId=cid)
@@ -325,27 +336,20 @@ class BulletBackend(Backend):
             self.check_objects()
         self.check_finite(self._q, self._qd)
 
-    def _step_on_arm(self, n, springs):
-        """n substeps with the arm moving as commanded: its links placed once, at the
-        period's end; the flange's target moved along the palm's path every substep."""
-        cid, g, arm = self._p._client, self._gripper, self._arm
-        (x0, y0, z0), q0 = arm.tip_pose()
+    def _advance_arm(self, n):
+        """Moves the prescribed arm on by the period of n steps, its links placed at the
+        period's end. Returns the palm's path (start position and quaternion, end
+        position and quaternion) when it moves: the flange's target then moves along
+        it every substep (one call each); at rest, None (one call of n substeps)."""
+        arm = self._arm
+        start = arm.tip_pose()
         arm.command(self._mount_command[0])
         arm.advance(n * self.timestep)
-        (x1, y1, z1), q1 = arm.tip_pose()
-        moving = (x0, y0, z0, q0) != (x1, y1, z1, q1)
-        if moving:
-            self._place_arm(palm_too=False)
-        for k in range(1, n + 1):
-            if moving and k < n:  # (the period's end was set by _place_arm)
-                f = k / n
-                pybullet.changeConstraint(
-                    self._flange, (x0 + f * (x1 - x0), y0 + f * (y1 - y0), z0 + f * (z1 - z0)),
-                    pybullet.getQuaternionSlerp(q0, q1, f), maxForce=_FLANGE_FORCE,
-                    physicsClientId=cid)
-            pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
-                                               forces=springs, physicsClientId=cid)
-            pybullet.stepSimulation(physicsClientId=cid)
+        end = arm.tip_pose()
+        if end == start:
+            return None
+        self._place_arm(palm_too=False)  # (the target's pose at the period's end)
+        return start + end
 
     def _read_state(self):
         s = pybullet.getJointStates(self._gripper, self._state_joints,
@@ -432,10 +436,34 @@ class BulletBackend(Backend):
     def flange_load(self):
         if self._arm is None:
             return None
-        # The constraint's force and torque on the gripper (world, about the palm's
-        # origin, its pivot), last substep; the flange carries the opposite.
-        f = self._p.getConstraintState(self._flange)
-        return tuple(-v for v in f[:3]), tuple(-v for v in f[3:6])
+        # Quasi-static, as DART's: the gripper's weight and the contact forces on it,
+        # about the palm's origin. (The constraint's own state, getConstraintState, is
+        # the load at rest, but while its target moves it reported the palm pulled down
+        # by 9 N as it rose at 0.1 m/s.)
+        p, g, n = self._p, self._gripper, self._substeps or 1
+        o = self._link_pose(names.PALM_LINK)[0]
+        base = p.getBasePositionAndOrientation(g)[0]  # (its centre of mass)
+        coms = [base] + [s[0] for s in p.getLinkStates(g, self._finger_links)]
+        f = [0.0, 0.0, 0.0]
+        t = [0.0, 0.0, 0.0]
+
+        def add(point, force):
+            r = [point[i] - o[i] for i in range(3)]
+            for i in range(3):
+                f[i] += force[i]
+            t[0] += r[1] * force[2] - r[2] * force[1]
+            t[1] += r[2] * force[0] - r[0] * force[2]
+            t[2] += r[0] * force[1] - r[1] * force[0]
+        for com, m in zip(coms, self._link_masses):
+            add(com, (0.0, 0.0, m * P.GRAVITY))
+        for c in p.getContactPoints(bodyA=g):
+            if c[2] == g:  # the fingers on each other: inside the gripper
+                continue
+            # normal (along B's normal, onto A) and the two friction forces, all on A;
+            # n: pybullet's contact forces are the last substep's over the call (_read_state)
+            nf, normal, f1, d1, f2, d2 = c[9], c[7], c[10], c[11], c[12], c[13]
+            add(c[5], [n * (nf * normal[i] + f1 * d1[i] + f2 * d2[i]) for i in range(3)])
+        return tuple(f), tuple(t)
 
     def _link_pose(self, link):
         if self._arm is not None and link not in self._links:
