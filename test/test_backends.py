@@ -54,9 +54,7 @@ def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     """The box fingers' straight tips met early, and goals below ~55 % stalled in
     free air on Bullet; SAKE's curved fingers reach 50 % within the driver's
     tolerance on both engines (issue 11), and come to rest there (the motor's speed
-    under the springs: no limit cycle). From open: on DART a hard close first jams
-    the mesh fingertips into each other (ODE's trimesh contact lets them sink 28 mm
-    at the servo's speed; urdf/README.md), which no open undoes."""
+    under the springs: no limit cycle)."""
     b = backends.create(engine, model="mesh")
     b.load(scene_for("empty"))
     c = GripperController(b)
@@ -65,6 +63,24 @@ def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     assert c.tendon == pytest.approx(C.percent_to_closure(50.0), abs=P.REACHED_TOLERANCE)
     c.run(1.0)
     assert max(abs(v) for v in b.joint_velocities()) < 0.02  # at rest, not a limit cycle
+    b.close()
+
+
+@pytest.mark.parametrize("model", ["boxes", "mesh"])
+def test_a_hard_close_in_free_air_opens_again(engine, model):
+    """Half open, a hard close, a full open: the fingers close and open again. On
+    DART's meshes ODE's trimesh contact had sunk the tips 28 mm into each other and
+    locked them there (the open left them at 63 %), or the solve diverged; the
+    fingers no longer collide with each other there (backends/dart.py)."""
+    b = backends.create(engine, model=model)
+    b.load(scene_for("empty"))
+    c = GripperController(b)
+    for position in (50.0, 0.0):
+        command(c, position, 100.0, 3.0)
+    assert c.tendon > C.percent_to_closure(70.0)  # it closed
+    r = command(c, 100.0, 100.0, 3.0)
+    assert r is not None and r.reached_goal
+    assert max(b.joint_positions()) < 0.05  # open again
     b.close()
 
 

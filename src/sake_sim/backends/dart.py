@@ -42,6 +42,9 @@ COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: the pieces were as slow and sank 6-13 mm into the can. ODE's trimesh
 #: colliders take the same pieces at ~85 us a step (urdf/README.md).
 DEFAULT_DETECTOR = {"boxes": "bullet", "mesh": "ode"}
+#: The link pairs of the two different fingers (see load: meshes).
+_CROSS_FINGER_PAIRS = tuple((names.link_of(names.FINGERS[0], a), names.link_of(names.FINGERS[1], b))
+                            for a in names.SEGMENTS for b in names.SEGMENTS)
 #: The static skeletons the gripper's floor contacts are with.
 _SURFACES = ("floor", "table")
 #: A joint closer than this to a stop counts as sitting on it, rad (solver slop).
@@ -217,6 +220,15 @@ class DartBackend(Backend):
             self._box_collision(bn)
         # getCollisionOption() is a copy, but its filter is the solver's own (shared).
         solver_filter = w.getConstraintSolver().getCollisionOption().collisionFilter
+        if geometry.shape_of(self.model) == "mesh" and self.collision_detector != "bullet":
+            # The two fingers do not touch each other on meshes (but through Bullet's
+            # slow detector): ODE's (and FCL's) trimesh pairs let the tips sink 28 mm
+            # into each other in a free close, and the fingers then stayed locked (a
+            # 100 % open goal left them at 63 %) or the solve diverged (1418 contacts
+            # over 44 piece pairs) closing from half open. Objects between them still
+            # touch both.
+            for a, b in _CROSS_FINGER_PAIRS:
+                solver_filter.addBodyNodePairToBlackList(g.getBodyNode(a), g.getBodyNode(b))
         self._welded_root = None
         if any(bn.getNumShapeNodes() for bn in mount_links):
             # its contacts with the floor do nothing
