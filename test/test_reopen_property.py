@@ -35,12 +35,12 @@ lifts = st.one_of(st.sampled_from([0.0, 0.5, -0.1, -0.5, P.LIFT_UPPER]),
                   st.floats(P.LIFT_LOWER, P.LIFT_UPPER))
 
 
-def machine(engine, interface):
+def machine(engine, interface, model="boxes"):
     class Reopen(RuleBasedStateMachine):
         @initialize(obj=st.sampled_from(["soup_can", "tennis_ball", "empty"]))
         def load(self, obj):
             self.sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for(obj),
-                                  interface=interface, calibration_duration=1.0)
+                                  interface=interface, calibration_duration=1.0, model=model)
             self.g = self.sim.grippers["main"]
 
         def follow(self, ticket, seconds):
@@ -115,4 +115,13 @@ def machine(engine, interface):
 def test_an_open_goal_always_opens_the_fingers(engine, interface):
     run_state_machine_as_test(machine(engine, interface), settings=settings(
         max_examples=25, stateful_step_count=8, deadline=None, derandomize=True, database=None,
+        suppress_health_check=list(HealthCheck), print_blob=False))
+
+
+@pytest.mark.parametrize("engine", ["bullet", "dart"])
+def test_an_open_goal_always_opens_the_mesh_fingers(engine):
+    """The same on SAKE's meshes (interface A, fewer sequences: the meshes step slower).
+    On DART the fingertips had locked into each other after a free close."""
+    run_state_machine_as_test(machine(engine, "driver", model="mesh"), settings=settings(
+        max_examples=10, stateful_step_count=8, deadline=None, derandomize=True, database=None,
         suppress_health_check=list(HealthCheck), print_blob=False))
