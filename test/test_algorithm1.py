@@ -125,3 +125,14 @@ def test_a_tip_that_follows_keeps_the_base_until_it_is_open():  # lines 14-15, u
     base, tip = f.step(1.2, 0.5, target + 0.01, False, False)  # within tolerance of it
     assert tip == pytest.approx(target)
     assert base == before  # the base waits for the tip
+
+
+def test_a_joint_past_its_stop_gives_the_tendon_no_closure():  # line 15, SLIP 6
+    """A base pushed 0.18 rad past its open stop (the floor, on DART) while the finger
+    opens: the tip's share is newPos less what the base holds within its travel, none,
+    so the tip opens to its stop (unclipped, the base's -0.18 rad gave it 0.24 rad)."""
+    f = closing_finger(0.5, 1.7)
+    f.step(1.0, 0.5, 1.7, True, False)
+    base, tip = f.step(0.0, -0.18, 1.7, True, False)  # opening: newPos at the open end
+    assert f.phase == "open_tip"
+    assert tip == P.JOINT_LOWER

@@ -47,6 +47,28 @@ def test_the_holding_torque_keeps_the_grip_it_only_lowers_the_torque():
     b.close()
 
 
+def test_a_full_effort_open_after_a_weak_one_opens_at_its_own_speed():
+    """A 1 % open, then a 100 % open to the same place (the same closure): the second
+    is a new move at its own speed. It had been taken for a torque change only, kept
+    the 1 % reference's crawl from the closed grip, and Algorithm 1 at full torque then
+    closed the tips back onto that reference: the open 'stalled' and left the fingers
+    at 0.78 / 0.83 rad (found by the reopen property test)."""
+    b = backends.create("bullet")
+    b.load(scene_for("soup_can"))
+    c = GripperController(b)
+    c.command(Goal.from_percent(0.0, 100.0))
+    c.run(2.0)
+    assert min(b.joint_positions()) > 0.5  # closed on the can
+    c.command(Goal.from_percent(100.0, 1.0))
+    c.run(0.05)
+    c.reports.clear()
+    c.command(Goal.from_percent(100.0, 100.0))
+    c.run(1.5)
+    assert c.reports and c.reports[-1].reached_goal and not c.reports[-1].stalled
+    assert max(b.joint_positions()) < 0.05
+    b.close()
+
+
 def test_with_no_band_the_holding_torque_is_all_that_holds():
     """The same close with a gear train that back-drives freely (efficiency 1): after
     the drop the tendon carries only the driver's 13 %: what a grasp keeps comes from

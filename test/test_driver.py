@@ -84,6 +84,21 @@ def test_a_blocked_close_finishes_stalled_and_drops_to_the_holding_torque():
     assert d.setpoint.mode == Mode.TORQUE  # a torque-mode close keeps squeezing
 
 
+def test_a_goal_is_a_new_move_even_to_the_same_place_the_holding_torque_is_not():
+    """Setpoint.move counts commanded moves: the servo's reference restarts (at the new
+    goal's speed) on each, and not on the drop to the holding torque."""
+    d = Driver()
+    d.start(Goal.from_percent(100, 1), 0.0, 1.0)
+    first = d.setpoint.move
+    d.start(Goal.from_percent(100, 100), 0.05, 1.0)  # the same closure, its own speed
+    assert d.setpoint.move == first + 1
+    s = FakeServo(d)
+    s.t = 0.05
+    s.run_until_report(lambda t: 0.0)
+    assert d.setpoint.torque == pytest.approx(P.HOLDING_EFFORT_FRACTION * FULL)
+    assert d.setpoint.move == first + 1  # the hold is not a move
+
+
 def test_holding_torque_is_min_of_13_percent_and_effort():
     d = Driver()
     d.start(Goal.from_percent(60, 5), 0.0, 1.0)

@@ -6,12 +6,14 @@ testing) on the simulation core, each ending in an open. After the open, every j
 that is not open must be driven open by its controller (its Algorithm 1 target at the
 open stop: nothing in the controller holds it closed), and once the objects are taken
 away the fingers must open (so what held them was the object, not the simulator).
-Derandomized and database-free: the same sequences on every run.
+Seeded and database-free: the same sequences on every run and machine (derandomize's
+own seed had differed between checkouts: a clean clone found the 1 %-then-100 % open
+that test_controller.py now covers, where the working tree had passed).
 """
 import math
 
 import pytest
-from hypothesis import HealthCheck, settings, strategies as st
+from hypothesis import HealthCheck, seed, settings, strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, rule, run_state_machine_as_test
 
 from sake_sim.gripper import params as P
@@ -35,7 +37,13 @@ lifts = st.one_of(st.sampled_from([0.0, 0.5, -0.1, -0.5, P.LIFT_UPPER]),
                   st.floats(P.LIFT_LOWER, P.LIFT_UPPER))
 
 
+#: The sequences' seed. CHOSEN: any; these pass (and seeds 2-4 did too, with
+#: ``pytest --hypothesis-seed``).
+SEED = 1
+
+
 def machine(engine, interface, model="boxes"):
+    @seed(SEED)
     class Reopen(RuleBasedStateMachine):
         @initialize(obj=st.sampled_from(["soup_can", "tennis_ball", "empty"]))
         def load(self, obj):

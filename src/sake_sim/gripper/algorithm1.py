@@ -77,6 +77,11 @@ class FingerUnderactuation:
           base_sensor: the base link's proximity sensor fires (proxSensorBase).
           tip_sensor: the tip link's proximity sensor fires (proxSensorTip).
         """
+        # The tendon's arithmetic (SLIP 6) counts each joint within its travel: one pushed
+        # past a stop (the floor held a base 0.18 rad past its open stop on DART, whose
+        # stop is lifted while a motor drives off it) neither gives nor takes closure;
+        # unclipped, that base handed its tip 0.24 rad of closure in an open.
+        base_angle, tip_angle = _clip(base_angle), _clip(tip_angle)
         if new_pos < self.current:  # lines 3-6, PAPER SLIPS 1-3
             self.opening = True
         elif new_pos > self.current:

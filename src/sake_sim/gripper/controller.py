@@ -102,7 +102,7 @@ class GripperController:
         self._until_sensing = 0
         self._version = self.driver.setpoint.version
         self._active = False
-        self._move = None  # (mode, closure) of the move the reference is running
+        self._move = None  # the driver's move (Setpoint.move) the reference is running
         self._routes = (0.0,) * 4  # joint speed per closure speed, by Algorithm 1's phases
 
     def command(self, goal):
@@ -251,10 +251,12 @@ class GripperController:
                 finger.reset(q[2 * k], q[2 * k + 1])
             self.servo.reset()
             self.gear_train.reset()
-        move = (sp.mode, sp.closure)
-        if move == self._move:  # only the torque changed (the driver's holding torque)
+        if sp.move == self._move:  # only the torque changed (the driver's holding torque)
             return
-        self._move = move
+        # A new move, even to the same closure: its speed is its own torque's (a 100 %
+        # open after a 1 % one had kept the 1 % reference's crawl, and Algorithm 1 closed
+        # the tips back onto it).
+        self._move = sp.move
         # The real servo's position is the tendon's: a new move starts from where the
         # fingers are, not from where a blocked reference had run ahead to.
         self.reference.hold(closure, t)

@@ -33,12 +33,15 @@ class Outcome(enum.Enum):
 
 
 class Setpoint:
-    """What the servo is told: mode, target closure (rad), torque limit (N m at its shaft)."""
+    """What the servo is told: mode, target closure (rad), torque limit (N m at its shaft).
+    ``version`` counts every change; ``move`` only those that command a move (a goal, a
+    calibration, a cancel's hold), not the driver's drop to its holding torque after one."""
 
-    __slots__ = ("mode", "closure", "torque", "version")
+    __slots__ = ("mode", "closure", "torque", "version", "move")
 
-    def __init__(self, mode=Mode.RELEASED, closure=0.0, torque=0.0, version=0):
+    def __init__(self, mode=Mode.RELEASED, closure=0.0, torque=0.0, version=0, move=0):
         self.mode, self.closure, self.torque, self.version = mode, closure, torque, version
+        self.move = move
 
 
 class Goal:
@@ -146,9 +149,9 @@ class Driver:
         """A goal runs or a calibration's opening is due: update() has something to decide."""
         return self._move is not None or self._calibration_until is not None
 
-    def _set(self, mode, closure, torque):
+    def _set(self, mode, closure, torque, move=True):
         sp = self.setpoint
-        self.setpoint = Setpoint(mode, closure, torque, sp.version + 1)
+        self.setpoint = Setpoint(mode, closure, torque, sp.version + 1, sp.move + bool(move))
 
     def start(self, goal, now, closure):
         """Starts a goal; returns the report of a goal it preempts, or None.
@@ -234,7 +237,7 @@ class Driver:
         if self.rules.holding and goal.mode != Mode.RELEASED and outcome != Outcome.PREEMPTED:
             # DRV: after every move the servo drops to min(13 %, effort).
             hold = min(goal.torque, P.HOLDING_EFFORT_FRACTION * P.SERVO_TORQUE_AT_FULL_EFFORT)
-            self._set(self.setpoint.mode, self.setpoint.closure, hold)
+            self._set(self.setpoint.mode, self.setpoint.closure, hold, move=False)
         shortfall = goal.closure - closure
         if goal.mode == Mode.TORQUE:
             reached = True  # a torque-mode close's goal is to close until stopped
