@@ -29,6 +29,19 @@ from sake_sim.mounts import DEFAULT_MOUNT, check_mount
 _HUGE = 1e9  # rad: any real joint sum is far below this
 
 
+def wrench_about(origin, applied):
+    """The sum of forces applied at points and their moment about ``origin``:
+    ((fx, fy, fz) N, (tx, ty, tz) N m) from (point, force) pairs, all world frame (the
+    engines' flange_load). Plain floats: numpy's cross costs ~10 us on 3-vectors."""
+    ox, oy, oz = origin
+    fx = fy = fz = tx = ty = tz = 0.0
+    for (px, py, pz), (ax, ay, az) in applied:
+        rx, ry, rz = px - ox, py - oy, pz - oz
+        fx, fy, fz = fx + ax, fy + ay, fz + az
+        tx, ty, tz = tx + ry * az - rz * ay, ty + rz * ax - rx * az, tz + rx * ay - ry * ax
+    return (fx, fy, fz), (tx, ty, tz)
+
+
 class PhysicsError(RuntimeError):
     """The engine diverged (NaN or exploding velocities); the state is garbage."""
 

@@ -44,7 +44,7 @@ import pybullet
 import pybullet_data
 from pybullet_utils import bullet_client
 
-from sake_sim.backends.base import Backend, Contact, spring_torque
+from sake_sim.backends.base import Backend, Contact, spring_torque, wrench_about
 from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf, names, sensors
 from sake_sim.model.arm import MATERIALS
@@ -202,12 +202,12 @@ class BulletBackend(Backend):
         # The constraint's frame on the gripper is the palm's link frame, given in the
         # base's inertial frame (pybullet's frame for a base).
         com, com_q = p.getDynamicsInfo(self._gripper, -1)[3:5]
+        self._palm_com = (com, com_q)
         self._palm_in_com = p.invertTransform(com, com_q)
         # The gripper's links and masses (its weight on the flange: flange_load).
         self._finger_links = list(range(p.getNumJoints(self._gripper)))
         self._link_masses = [p.getDynamicsInfo(self._gripper, j)[0]
                              for j in [-1] + self._finger_links]
-        self._palm_com = (com, com_q)
         self._flange = p.createConstraint(self._gripper, -1, -1, -1, p.JOINT_FIXED, (0, 0, 0),
                                           self._palm_in_com[0], (0, 0, 0),
                                           self._palm_in_com[1], (0, 0, 0, 1))
@@ -319,9 +319,10 @@ class BulletBackend(Backend):
                                                targetVelocities=mount[0],
                                                forces=[f / n for f in mount[1]],
                                                physicsClientId=cid)
+        if path is not None:
+            (x0, y0, z0), q0, (x1, y1, z1), q1 = path
         for k in range(1, calls + 1):
             if path is not None and k < calls:  # the palm's pose after substep k of n
-                (x0, y0, z0), q0, (x1, y1, z1), q1 = path
                 f = k / n
                 pybullet.changeConstraint(
                     self._flange, (x0 + f * (x1 - x0), y0 + f * (y1 - y0), z0 + f * (z1 - z0)),
@@ -441,29 +442,18 @@ class BulletBackend(Backend):
         # the load at rest, but while its target moves it reported the palm pulled down
         # by 9 N as it rose at 0.1 m/s.)
         p, g, n = self._p, self._gripper, self._substeps or 1
-        o = self._link_pose(names.PALM_LINK)[0]
         base = p.getBasePositionAndOrientation(g)[0]  # (its centre of mass)
         coms = [base] + [s[0] for s in p.getLinkStates(g, self._finger_links)]
-        f = [0.0, 0.0, 0.0]
-        t = [0.0, 0.0, 0.0]
-
-        def add(point, force):
-            r = [point[i] - o[i] for i in range(3)]
-            for i in range(3):
-                f[i] += force[i]
-            t[0] += r[1] * force[2] - r[2] * force[1]
-            t[1] += r[2] * force[0] - r[0] * force[2]
-            t[2] += r[0] * force[1] - r[1] * force[0]
-        for com, m in zip(coms, self._link_masses):
-            add(com, (0.0, 0.0, m * P.GRAVITY))
+        applied = [(com, (0.0, 0.0, m * P.GRAVITY)) for com, m in zip(coms, self._link_masses)]
         for c in p.getContactPoints(bodyA=g):
             if c[2] == g:  # the fingers on each other: inside the gripper
                 continue
             # normal (along B's normal, onto A) and the two friction forces, all on A;
             # n: pybullet's contact forces are the last substep's over the call (_read_state)
             nf, normal, f1, d1, f2, d2 = c[9], c[7], c[10], c[11], c[12], c[13]
-            add(c[5], [n * (nf * normal[i] + f1 * d1[i] + f2 * d2[i]) for i in range(3)])
-        return tuple(f), tuple(t)
+            applied.append((c[5], [n * (nf * normal[i] + f1 * d1[i] + f2 * d2[i])
+                                   for i in range(3)]))
+        return wrench_about(self._link_pose(names.PALM_LINK)[0], applied)
 
     def _link_pose(self, link):
         if self._arm is not None and link not in self._links:

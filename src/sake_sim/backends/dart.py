@@ -24,7 +24,7 @@ import os
 import dartpy as dart
 import numpy as np
 
-from sake_sim.backends.base import Backend, Contact
+from sake_sim.backends.base import Backend, Contact, wrench_about
 from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.geometry import DEFAULT_MODEL
@@ -147,7 +147,7 @@ class DartBackend(Backend):
         root = self.place_mount(scene)
         if self.mount in ARMS:
             # The gripper on its own free joint, its palm's motion prescribed (VELOCITY,
-            # commanded by _step_on_arm); the arm immobile, moved each period.
+            # commanded by _advance_arm); the arm immobile, moved each period.
             self._arm = PrescribedArm(self.urdf_path, names.PALM_LINK, root)
             g = parse_urdf(build_urdf.flange_gripper_urdf_path(self.model), free=True)
             g.getRootJoint().setActuatorType(dart.dynamics.ActuatorType.VELOCITY)
@@ -585,26 +585,17 @@ class DartBackend(Backend):
         # Quasi-static: the gripper's weight and the contact forces on it, about the
         # palm's origin (a prescribed joint's getForces() is not its load in DART 6.20;
         # the gripper's own inertia, 0.4 kg at the arm's accelerations, is left out).
-        # Plain floats: numpy's cross on 3-vectors costs ~10 us a call.
         g = self._gripper
-        ox, oy, oz = g.getRootBodyNode().getWorldTransform().translation().tolist()
-        cx, cy, cz = g.getCOM().tolist()
-        fz = g.getMass() * P.GRAVITY
-        f = [0.0, 0.0, fz]
-        t = [(cy - oy) * fz, -(cx - ox) * fz, 0.0]
+        applied = [(g.getCOM().tolist(), (0.0, 0.0, g.getMass() * P.GRAVITY))]
         links = self._gripper_links
         for c in self._world.getLastCollisionResult().getContacts():
-            n1 = c.collisionObject1.getShapeFrame().asShapeNode().getBodyNodePtr().getName()
-            n2 = c.collisionObject2.getShapeFrame().asShapeNode().getBodyNodePtr().getName()
-            sign = 1.0 if n1 in links else -1.0 if n2 in links else 0.0  # force on object 1
-            if not sign or (n1 in links and n2 in links):
-                continue
-            fx, fy, fz = (sign * v for v in c.force.tolist())
-            px, py, pz = c.point.tolist()
-            rx, ry, rz = px - ox, py - oy, pz - oz
-            f = [f[0] + fx, f[1] + fy, f[2] + fz]
-            t = [t[0] + ry * fz - rz * fy, t[1] + rz * fx - rx * fz, t[2] + rx * fy - ry * fx]
-        return tuple(f), tuple(t)
+            on_1, on_2 = (o.getShapeFrame().asShapeNode().getBodyNodePtr().getName() in links
+                          for o in (c.collisionObject1, c.collisionObject2))
+            if on_1 != on_2:  # between the gripper and something else; force on object 1
+                sign = 1.0 if on_1 else -1.0
+                applied.append((c.point.tolist(), [sign * v for v in c.force.tolist()]))
+        return wrench_about(g.getRootBodyNode().getWorldTransform().translation().tolist(),
+                            applied)
 
     def _link_pose(self, link):
         if self._arm is not None and self._gripper.getBodyNode(link) is None:

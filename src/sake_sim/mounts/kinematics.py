@@ -23,9 +23,9 @@ from sake_sim.gripper import params as P
 #: default and left the palm tilted by up to 0.9 deg; its weighted form crashes in
 #: the Python binding.)
 IK_TOLERANCE = 1e-6
+IK_ITERATIONS = 100
 #: Gravity along the chain root's z, m/s^2 (an arm's base stands upright: params).
 GRAVITY = P.GRAVITY
-IK_ITERATIONS = 100
 
 
 def _frame(origin):
@@ -125,26 +125,27 @@ class Kinematics:
         """Joint torques (N m) the motion q, qd, qdd needs under gravity (world -z along
         the root's z) with a load on the tip: ``force`` (N) and ``torque`` (N m, about
         the tip frame's origin), both in the root's frame, acting on the tip."""
-        f = KDL.Frame()
         n_seg = self.chain.getNrOfSegments()
-        self._fk.JntToCart(self._array(q), f, n_seg)
         # RNE takes each segment's external wrench in that segment's frame.
-        load = f.M.Inverse() * KDL.Wrench(KDL.Vector(*force), KDL.Vector(*torque))
+        load = self._tip(q).M.Inverse() * KDL.Wrench(KDL.Vector(*force), KDL.Vector(*torque))
         wrenches = [KDL.Wrench() for _ in range(n_seg - 1)] + [load]
         out = KDL.JntArray(self._n)
         self._id.CartToJnt(self._array(q), self._array(qd), self._array(qdd), wrenches, out)
         return tuple(out[i] for i in range(self._n))
 
-    def forward_pose(self, q):
-        """(position (x, y, z), quaternion (x, y, z, w)) of the tip for joint angles q."""
+    def _tip(self, q):
         f = KDL.Frame()
         self._fk.JntToCart(self._array(q), f)
+        return f
+
+    def forward_pose(self, q):
+        """(position (x, y, z), quaternion (x, y, z, w)) of the tip for joint angles q."""
+        f = self._tip(q)
         return (f.p[0], f.p[1], f.p[2]), f.M.GetQuaternion()
 
     def forward(self, q):
         """(position (x, y, z), rotation rows) of the tip for joint angles ``q``."""
-        f = KDL.Frame()
-        self._fk.JntToCart(self._array(q), f)
+        f = self._tip(q)
         return (f.p[0], f.p[1], f.p[2]), [[f.M[r, c] for c in range(3)] for r in range(3)]
 
     def inverse(self, position, rotation, seed):
