@@ -94,3 +94,37 @@ def test_a_knocked_over_can_stops_rolling(engine):
         assert math.hypot(*lin) < 0.5 * 0.3  # slowed down
     finally:
         sim.close()
+
+
+def test_bullet_gives_rolling_friction_rows_only_to_the_solver_that_uses_them():
+    """The exact MLCP solver leaves rolling and spinning friction out of its problem (they
+    cost 15-18 % of a step for nothing), so the Dantzig backend creates none: a can
+    rolling on the floor takes the same path, bit for bit, with them or without them.
+    Sequential impulses use them, so that backend keeps them. Fails if a pybullet ever solves them in the MLCP
+    (then the rows carry physics again and must come back)."""
+    from sake_sim import backends
+    from sake_sim.gripper import params as P
+
+    def rolling_can(solver, rows):
+        b = backends.create("bullet", solver=solver)
+        try:
+            b.load(objects.scene_for("soup_can"))
+            body = b._objects["soup_can"]
+            rolling = b.client.getDynamicsInfo(body, -1)[6]
+            if rows:
+                b.client.changeDynamics(body, -1, rollingFriction=P.OBJECT_ROLLING_FRICTION,
+                                        spinningFriction=P.OBJECT_SPINNING_FRICTION)
+            b.set_object_pose("soup_can", (0.3, 0.0, 0.034), (0.7071068, 0.0, 0.0, 0.7071068))
+            b.client.resetBaseVelocity(body, (0.3, 0.0, 0.0), (0.0, 0.3 / 0.033, 0.0))
+            path = []
+            for _ in range(50):
+                b.step(10)
+                path.append(b.object_pose("soup_can")[0])
+            return rolling, path
+        finally:
+            b.close()
+
+    rolling, without = rolling_can("dantzig", rows=False)
+    assert rolling == 0.0
+    assert rolling_can("dantzig", rows=True)[1] == without  # the MLCP ignores the rows
+    assert rolling_can("si", rows=False)[0] == pytest.approx(P.OBJECT_ROLLING_FRICTION)

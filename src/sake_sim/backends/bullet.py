@@ -34,6 +34,9 @@ Bullet knowledge kept here:
 * The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
   per sensor, and see only collision group 1 (objects and floor), never the
   gripper (group 2).
+* The exact MLCP solver leaves rolling and spinning friction out of its problem:
+  objects get those rows only under sequential impulses (they were 15-18 % of a
+  step); an angular damping carries the rolling resistance on both solvers.
 """
 import math
 import os
@@ -253,12 +256,16 @@ class BulletBackend(Backend):
             else:
                 raise ValueError("unknown shape %r" % spec.shape)
             body = p.createMultiBody(0.0 if spec.fixed else spec.mass, col, vis)  # 0: static
-        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
-                         rollingFriction=P.OBJECT_ROLLING_FRICTION,
-                         spinningFriction=P.OBJECT_SPINNING_FRICTION)
+        # Rolling and spinning friction rows only for sequential impulses: the exact MLCP
+        # solver leaves them out of its problem, so they cost ~10 us a step (15-18 % of
+        # it, holding the soup can) for nothing: with and without them, the can's push,
+        # creep, pinch and hold jitter and a rolling can's path came out bit for bit equal.
+        rolling = P.OBJECT_ROLLING_FRICTION if self.solver == "si" else 0.0
+        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION, rollingFriction=rolling,
+                         spinningFriction=P.OBJECT_SPINNING_FRICTION if rolling else 0.0)
         info = p.getDynamicsInfo(body, -1)
         if info[0] > 0.0:
-            # The exact MLCP solver all but ignores rolling friction (a rolling can lost a
+            # The exact MLCP solver ignores rolling friction (above; a rolling can lost a
             # third of its speed in 20 s, against a stop in 4 s with sequential impulses),
             # so the rolling resistance is also an angular damping, as in the DART backend:
             # the torque of the weight's rolling resistance at OBJECT_ROLLING_REFERENCE_SPIN.
