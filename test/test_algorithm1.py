@@ -44,6 +44,29 @@ def test_tip_sensor_presses_with_both_joints():  # lines 19-24
     assert f.phase == "press"
 
 
+def test_a_tip_on_its_closed_stop_presses_as_if_its_sensor_fired():  # addition 2
+    # The base sensor fired short of the object (0.1 rad); the tip curled past it in free
+    # air to its closed stop without its own sensor firing.
+    f = closing_finger()
+    f.step(0.2, 0.1, 0.0, True, False)
+    base, tip = f.step(3.5, 0.1, P.JOINT_UPPER - 0.001, False, False)
+    assert f.phase == "press"
+    rest = 3.5 - finger_closure(0.1, P.JOINT_UPPER - 0.001)
+    assert base == pytest.approx(0.1 + rest / 2)  # the base closes on again
+    # a tip short of its stop, its sensor quiet, still closes alone
+    f = closing_finger()
+    f.step(0.2, 0.1, 0.0, True, False)
+    f.step(3.5, 0.1, P.ON_CLOSED_STOP - 0.01, False, False)
+    assert f.phase == "close_tip"
+    # a base stopped by resistance (it touches already) stays held when its tip reaches
+    # its stop
+    f = closing_finger()
+    f.step(0.3, 0.3, 0.0, False, False)
+    f.step(0.3 + P.BASE_RESISTANCE_LAG + 0.1, 0.3, 0.0, False, False)  # resisted
+    base, tip = f.step(3.5, 0.3, P.JOINT_UPPER - 0.001, False, False)
+    assert f.phase == "close_tip" and base == pytest.approx(0.3)
+
+
 def test_resisted_base_stops_where_it_is_and_hands_over():  # addition: resistance
     f = closing_finger()
     f.step(0.3, 0.3, 0.0, False, False)

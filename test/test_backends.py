@@ -66,6 +66,23 @@ def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     b.close()
 
 
+def test_the_mesh_fingers_close_on_the_wide_coffee_can_from_above(engine):
+    """The palm 5 mm above the 102 mm can: a base sensor fires on the can's top at
+    ~0.1 rad and its tip curls past the rim to its closed stop without touching the
+    can. Algorithm 1's second addition then closes the base on (the press), and both
+    fingers grip the can (issue 11: the comparison held 4/20 on Bullet before). Fails
+    on both engines without it."""
+    from sake_sim.compare.fidelity import finger_forces
+    b = backends.create(engine, model="mesh")
+    b.load(scene_for("coffee_can", position_noise=0.01))
+    b.reset(1)
+    c = GripperController(b)
+    command(c, 0.0, 100.0, 1.5)
+    forces = finger_forces(b)
+    assert min(forces) > 5.0, forces  # both fingers press the can
+    b.close()
+
+
 @pytest.mark.parametrize("model", ["boxes", "mesh"])
 def test_a_hard_close_in_free_air_opens_again(engine, model):
     """Half open, a hard close, a full open: the fingers close and open again. On

@@ -33,13 +33,23 @@ Readings of the printed pseudocode (each marked ``PAPER SLIP`` below):
    missing, turned into the tip's angle through its pulley, and the press
    remainder is split half and half in angle (which gives exactly the remainder).
 
-One addition (``BASE_RESISTANCE_LAG``): our sensors never fire on the
+Two additions. 1 (``BASE_RESISTANCE_LAG``): our sensors never fire on the
 gripper's own links, so the bases meeting each other in a close with no
 object would never hand over to the tips. The real mechanism hands over when
 the base "hits a resistance" (PAPER II-C), so a base that lags its target by
 more than the threshold, or whose target is at the joint limit, or whose tip
 is pushed off its target (``TIP_PUSHED_TOLERANCE``: the finger's end met something),
 counts as stopped too (latched until the next opening).
+2 (``ON_CLOSED_STOP``): when the base's sensor stopped it (short of the object:
+the paper's sensors fire before touch) and the tip then reaches its closed stop
+before its own sensor fires, that counts as the tip's sensor firing, and the press
+of lines 21-24 follows. Without it such a finger never moved again once its tip
+had curled past the object in free air: it stood open (SAKE's meshes on the 102 mm
+coffee can, the palm 5 mm above it: 4/20 held). The mechanism does the same: once
+the tip gives no more way, the tendon closes the base until it meets the object.
+A base stopped by resistance already touches: Algorithm 1 keeps holding it (a
+pinched pipe, whose tip slid onto its stop, held 1.25 kg instead of 3.5 kg when
+such bases pressed on too).
 """
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
@@ -54,7 +64,7 @@ def _clip(x):
 class FingerUnderactuation:
     """Algorithm 1's state for one finger: the base and tip joint targets (rad)."""
 
-    __slots__ = ("base", "tip", "current", "opening", "base_stopped", "phase")
+    __slots__ = ("base", "tip", "current", "opening", "base_stopped", "base_sensed", "phase")
 
     def __init__(self, base=0.0, tip=0.0):
         self.reset(base, tip)
@@ -66,6 +76,7 @@ class FingerUnderactuation:
         self.current = tendon.finger_closure(self.base, self.tip)  # Algorithm 1's currentPos
         self.opening = False
         self.base_stopped = False  # latched: the base met something while closing
+        self.base_sensed = False  # latched with it: its sensor stopped it, short of touch
         self.phase = "idle"
 
     def step(self, new_pos, base_angle, tip_angle, base_sensor, tip_sensor):
@@ -88,7 +99,7 @@ class FingerUnderactuation:
             self.opening = False
         self.current = new_pos
         if self.opening:
-            self.base_stopped = False
+            self.base_stopped = self.base_sensed = False
             if tip_angle <= P.TIP_OPEN_TOLERANCE:  # line 9, PAPER SLIP 4
                 self.base = _clip(new_pos / _WB)  # line 11, PAPER SLIP 6
                 self.tip = P.JOINT_LOWER  # line 13
@@ -110,12 +121,14 @@ class FingerUnderactuation:
         if not self.base_stopped:
             if base_sensor:
                 self.base_stopped = True  # target stays: the sensor fired just before touch
+                self.base_sensed = True
             elif (self.base - base_angle > P.BASE_RESISTANCE_LAG or self.base >= P.JOINT_UPPER
                   or abs(self.tip - tip_angle) > P.TIP_PUSHED_TOLERANCE):
                 self.base_stopped = True
                 self.base = _clip(base_angle)  # resisted: stop where it is, do not push on
         if self.base_stopped:  # line 17
-            if tip_sensor:  # lines 19-24, PAPER SLIP 0
+            # A tip on its closed stop beyond a base its sensor stopped short (ADDITION 2).
+            if tip_sensor or (self.base_sensed and tip_angle >= P.ON_CLOSED_STOP):  # 19-24, SLIP 0
                 rest = new_pos - _WB * base_angle - _WT * tip_angle  # SLIP 6
                 self.base = _clip(0.5 * rest + base_angle)  # half each: _WB + _WT = 2
                 self.tip = _clip(0.5 * rest + tip_angle)

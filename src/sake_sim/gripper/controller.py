@@ -62,8 +62,6 @@ _ROUTE = {"close_base": (1.0 / tendon.BASE_WEIGHT, 0.0),
 #: A joint the tendon does not move is held at its Algorithm 1 target at the servo
 #: loop's own rate, 1/s (KP over the motor's damping, ~45 /s; T times it is 0.45).
 _HOLD_RATE = P.SERVO_KP / (P.SERVO_MOTOR_DAMPING * P.SERVO_TURN_PER_CLOSURE)
-#: A joint this close to its closed stop sits on it, rad (the engines' stop slop).
-_ON_CLOSED_STOP = P.JOINT_UPPER - 0.005
 
 
 class GripperController:
@@ -187,7 +185,7 @@ class GripperController:
                                  sp.torque, T)[0]
         # The joints the tendon moves, less those on their closed stop (the stop, not the
         # motor, takes their load there: they give no way, like a stalled joint).
-        moving = [w > 0.0 and qj < _ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
+        moving = [w > 0.0 and qj < P.ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
         gears = self.gear_train
         held = gears.torque(tau, tendon.load(self.backend.joint_efforts(), moving))
         self.servo_torque = held

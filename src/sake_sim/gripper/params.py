@@ -21,6 +21,9 @@ PREFIX = "left"  # HW: SAKE's standalone model uses the prefix "left".
 #: Joint travel of every finger joint, radians; 0 = open (flat, 180 deg), + closes. HW.
 JOINT_LOWER = 0.0
 JOINT_UPPER = 1.94
+#: A joint at or past this angle sits on its closed stop, rad. CHOSEN: 5 mrad short of
+#: the stop, for the engines' stop slop.
+ON_CLOSED_STOP = JOINT_UPPER - 0.005
 #: SAKE's URDF's joint velocity limit, rad/s (HW); the model's own is JOINT_VELOCITY_LIMIT.
 SAKE_URDF_VELOCITY_LIMIT = 3.67
 
