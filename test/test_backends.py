@@ -5,6 +5,7 @@ import pytest
 
 from sake_sim import backends
 from sake_sim.backends.base import PhysicsError
+from sake_sim.compare.fidelity import finger_forces
 from sake_sim.compare.trial import run_trial, tip_gap
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
@@ -72,7 +73,6 @@ def test_the_mesh_fingers_close_on_the_wide_coffee_can_from_above(engine):
     can. Algorithm 1's second addition then closes the base on (the press), and both
     fingers grip the can (issue 11: the comparison held 4/20 on Bullet before). Fails
     on both engines without it."""
-    from sake_sim.compare.fidelity import finger_forces
     b = backends.create(engine, model="mesh")
     b.load(scene_for("coffee_can", position_noise=0.01))
     b.reset(1)

@@ -4,6 +4,8 @@ import math
 
 import pytest
 
+from sake_sim import backends
+from sake_sim.gripper import params as P
 from sake_sim.scenes import objects, validate
 from sake_sim.simulation import Simulation
 
@@ -102,9 +104,6 @@ def test_bullet_gives_rolling_friction_rows_only_to_the_solver_that_uses_them():
     rolling on the floor takes the same path, bit for bit, with them or without them.
     Sequential impulses use them, so that backend keeps them. Fails if a pybullet ever solves them in the MLCP
     (then the rows carry physics again and must come back)."""
-    from sake_sim import backends
-    from sake_sim.gripper import params as P
-
     def rolling_can(solver, rows):
         b = backends.create("bullet", solver=solver)
         try:

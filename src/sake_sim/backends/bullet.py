@@ -260,9 +260,10 @@ class BulletBackend(Backend):
         # solver leaves them out of its problem, so they cost ~10 us a step (15-18 % of
         # it, holding the soup can) for nothing: with and without them, the can's push,
         # creep, pinch and hold jitter and a rolling can's path came out bit for bit equal.
-        rolling = P.OBJECT_ROLLING_FRICTION if self.solver == "si" else 0.0
-        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION, rollingFriction=rolling,
-                         spinningFriction=P.OBJECT_SPINNING_FRICTION if rolling else 0.0)
+        rows = self.solver == "si"
+        p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
+                         rollingFriction=P.OBJECT_ROLLING_FRICTION if rows else 0.0,
+                         spinningFriction=P.OBJECT_SPINNING_FRICTION if rows else 0.0)
         info = p.getDynamicsInfo(body, -1)
         if info[0] > 0.0:
             # The exact MLCP solver ignores rolling friction (above; a rolling can lost a
