@@ -62,8 +62,16 @@ def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     r = command(c, 50.0, 100.0, 3.0)
     assert r is not None and r.reached_goal
     assert c.tendon == pytest.approx(C.percent_to_closure(50.0), abs=P.REACHED_TOLERANCE)
-    c.run(1.0)
-    assert max(abs(v) for v in b.joint_velocities()) < 0.02  # at rest, not a limit cycle
+    fastest, seen = 0.0, []
+    for _ in range(100):  # 1 s held
+        c.step()
+        fastest = max(fastest, max(abs(v) for v in b.joint_velocities()))
+        seen.append(b.joint_positions()[0])
+    # No saw tooth (Bullet's base crept at the gears' stuck speed until they let go, at
+    # up to 0.26 rad/s); left: on DART the base motor gives way at its limit every other
+    # period, a dither of +-0.04 rad/s and 0.2 mrad (README).
+    assert fastest < 0.05
+    assert max(seen) - min(seen) < 0.001
     b.close()
 
 
@@ -102,12 +110,16 @@ def test_a_hard_close_in_free_air_opens_again(engine, model):
 
 
 def test_springs_open_a_released_gripper(engine):
+    """Torque off, the springs open the fingers against the gears' back-drive friction
+    and the fingers' weight, slowed by the joints' damping, all the way."""
     b, c = make(engine)
     command(c, 0.0, 100.0, 2.0)
     assert min(b.joint_positions()) > 0.5  # closed
-    command(c, 0.0, 0.0, 1.5)  # release: torque off
-    assert max(b.joint_positions()) < 0.05
+    command(c, 0.0, 0.0, 1.0)  # release: torque off
     assert c.torques == (0.0,) * 4
+    assert max(b.joint_positions()) < 1.7  # opening
+    c.run(8.0)
+    assert max(b.joint_positions()) < 0.05  # open
 
 
 def test_hard_close_without_object_closes_until_the_tips_meet(engine):
@@ -303,6 +315,44 @@ def test_a_motor_yields_only_above_its_torque_limit(engine, n):
     q = b.joint_positions()
     assert q[0] > 0.1  # 0.3 N m - spring preload 0.04 > 0.2: it closes
     assert q[2] < 0.005  # 0.15 N m < 0.2 N m: held
+    b.close()
+
+
+def test_bullet_damps_a_turning_finger_with_the_joints_damping():
+    """The fingers' damping (params.JOINT_DAMPING at the palm-L1 joint) reaches the
+    joint: pushed by a constant torque with no motor and no gravity, a base turns at
+    the net torque over that damping (within the quadratic share pybullet adds,
+    ~10 % here); without damping it would run away."""
+    b = backends.create("bullet")
+    b.load(scene_for("empty"))
+    b.client.setGravity(0, 0, 0)
+    b.set_joint_motors((0.0,) * 4, (0.0,) * 4)
+    push = 0.06  # N m, closing, against the spring and its preload
+    b.set_joint_torques((push, 0.0, push, 0.0))
+    for _ in range(30):
+        b.step(10)
+    q, v = b.joint_positions()[0], b.joint_velocities()[0]
+    net = push - (P.SPRING_PRELOAD + P.BASE_SPRING_RATE * q)
+    assert 0.2 < q < 1.5  # still turning, off both stops
+    assert v == pytest.approx(net / P.JOINT_DAMPING, rel=0.15)
+    b.close()
+
+
+def test_moving_the_palm_does_not_swing_the_open_fingers(engine):
+    """The damping acts on the fingers' motion relative to the palm, as a joint's does:
+    Bullet's damps each link's world velocity, and the share of the palm's motion is
+    given back (bullet.py, _palm_drag). Without that, the lift's 0.2 m/s swung the open
+    fingers 1 rad against their springs' preload."""
+    b, c = make(engine)
+    c.run(0.3)
+    worst = 0.0
+    for height in (0.2, 0.0, 0.2, 0.0):
+        c.lift_to(height)
+        for _ in range(250):  # 2.5 s: 20 cm at the lift's speed, minimum jerk
+            c.step()
+            worst = max(worst, max(abs(q) for q in b.joint_positions()))
+    assert b.mount_positions()[0] == pytest.approx(0.0, abs=0.002)  # it moved and came back
+    assert worst < 0.01
     b.close()
 
 

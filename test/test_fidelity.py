@@ -59,13 +59,13 @@ def test_a_pinched_20_kg_pipe_is_not_held(engine):
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_the_mustard_bottle_is_held(engine):
-    """Held through the lift at the driver's holding torque (0/3 before the gear train).
-    DART holds it still (jitter 3e-4 rad/s); on Bullet the bottle rocks between the four
-    motors at their torque limits (~0.07 rad/s, README), so the jitter is asserted on DART."""
+    """Held through the lift at the driver's holding torque (0/3 before the gear train),
+    and still (issue 12: jitter <= 0.01 rad/s). On Bullet the bottle rocked between the
+    four motors at their torque limits (0.076 rad/s) until the fingers got their joints'
+    damping (params.JOINT_DAMPING)."""
     r = F.hold_jitter(engine, "mustard_bottle", seconds=2.0)
     assert r["held"]
-    if engine == "dart":
-        assert r["jitter_rms"] <= 0.01
+    assert r["jitter_rms"] <= 0.01
 
 
 @pytest.mark.parametrize("engine", ENGINES)

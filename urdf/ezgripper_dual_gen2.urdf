@@ -19,7 +19,7 @@
     <origin xyz="0.072569 0.03 0" rpy="-1.5708 0 1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L1_1">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -39,7 +39,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.00082441" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L2_1">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -59,7 +59,7 @@
     <origin xyz="0.072569 -0.03 0" rpy="1.5708 0 -1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L1_2">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
@@ -79,7 +79,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.00082441" friction="0"/>
   </joint>
   <link name="left_ezgripper_prox_L2_2">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>

@@ -46,7 +46,7 @@
     <origin xyz="0.072569 0.03 0" rpy="-1.5708 0 1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
@@ -59,7 +59,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.00082441" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0259 0 -0.00045" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.92969e-06" ixy="0" ixz="0" iyy="1.13214e-05" iyz="0" izz="1.21418e-05"/></inertial>
@@ -72,7 +72,7 @@
     <origin xyz="0.072569 -0.03 0" rpy="1.5708 0 -1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0227 0 -0.00025" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.89252e-06" ixy="0" ixz="0" iyy="1.10516e-05" iyz="0" izz="1.19091e-05"/></inertial>
@@ -85,6 +85,6 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.00082441" friction="0"/>
   </joint>
 </robot>

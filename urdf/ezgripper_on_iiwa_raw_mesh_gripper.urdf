@@ -19,7 +19,7 @@
     <origin xyz="0.072569 0.03 0" rpy="-1.5708 0 1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_1">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
@@ -32,7 +32,7 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.000552448" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
     <inertial><origin xyz="0.0228217 -1.30522e-07 -0.00176851" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="2.01215e-06" ixy="2.08497e-12" ixz="1.04872e-07" iyy="7.57361e-06" iyz="3.18889e-11" izz="7.96089e-06"/></inertial>
@@ -45,7 +45,7 @@
     <origin xyz="0.072569 -0.03 0" rpy="1.5708 0 -1.57075"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_2">
     <inertial><origin xyz="0.0169793 1.68154e-06 0.00192806" rpy="0 0 0"/><mass value="0.025"/><inertia ixx="1.62827e-06" ixy="-7.05554e-10" ixz="-1.08023e-06" iyy="8.01467e-06" iyz="-2.18625e-10" izz="8.2834e-06"/></inertial>
@@ -58,6 +58,6 @@
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
-    <dynamics damping="0" friction="0"/>
+    <dynamics damping="0.000552448" friction="0"/>
   </joint>
 </robot>

@@ -20,7 +20,14 @@ Bullet knowledge kept here:
   impulses over the whole call applied at every substep, so they are sent
   divided by n; and the torques and contact forces it reports are the last
   substep's impulses over the whole call's time, so they are multiplied by n.
-  pybullet's joint damping is added once per call, so it stays off.
+  pybullet's joint damping is added once per call, so it stays off (held over 10
+  substeps it is unstable on a fingertip's inertia). The fingers' damping
+  (params.JOINT_DAMPING) is pybullet's link damping instead, which Featherstone's
+  dynamics applies every substep: a force -k m v (1 + |v|) on each link's centre
+  of mass, mass-proportional, so stable at any inertia. Its v is the world's, so
+  while the palm moves the damping of the palm's share of each link's motion is
+  given back (as finger joint torques, and as forces on the links the mount
+  carries): without that the lift's 0.2 m/s swung open fingers by 1 rad.
 * Under an arm (mounts.ARMS) the arm is not part of the gripper's multibody:
   Featherstone's per-link work in every row of the MLCP made the arm-and-gripper
   body step at 2-3x the lift's, with nothing touching the arm. Its links are
@@ -49,7 +56,7 @@ from pybullet_utils import bullet_client
 
 from sake_sim.backends.base import Backend, Contact, spring_torque, wrench_about
 from sake_sim.gripper import params as P
-from sake_sim.model import build_urdf, names, sensors
+from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.arm import MATERIALS
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
@@ -78,6 +85,9 @@ _DANTZIG_CFM = 1e-5
 #: far above any load on the gripper (a 20 kg pinch is 196 N) and below what would
 #: fling it; the arm's own limits are its joints' torques, checked by the mount.
 _FLANGE_FORCE = 5000.0
+#: A Cartesian mount's joint slower than this counts as still, m/s. CHOSEN: its motor
+#: holds it to ~1e-9; the palm's drag is then below 1e-5 N.
+_STILL = 1e-6
 
 
 class BulletBackend(Backend):
@@ -161,8 +171,18 @@ class BulletBackend(Backend):
                     for k in every:
                         if k != j:
                             p.setCollisionFilterPair(g, g, j, k, 0)
-            p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0,
-                             linearDamping=0.0, angularDamping=0.0)
+            p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0)
+        # The fingers' damping (params.JOINT_DAMPING) as pybullet's link damping: a force
+        # -k m v (1 + |v|) on every link's centre of mass, every substep (joint damping is
+        # added once per call: see the module's docstring). Its v is the world's: the
+        # share of the palm's motion is given back each period (_palm_drag).
+        self._damping_rate = geometry.finger_damping(geometry.shape_of(self.model))[0]
+        p.changeDynamics(g, -1, linearDamping=self._damping_rate, angularDamping=0.0)
+        self._finger_masses = [p.getDynamicsInfo(g, j)[0] for j in self._joints]
+        self._palm_index = links[names.PALM_LINK]
+        self._carried = [j for j in range(p.getNumJoints(g))  # the palm and carriages
+                         if j not in self._joints and p.getDynamicsInfo(g, j)[0] > 0.0]
+        self._carried_masses = [p.getDynamicsInfo(g, j)[0] for j in self._carried]
         # One batch of rays per sensor, from its finger link (model.sensors.link_rays).
         # rayTestBatch takes a link's rays in its inertial (centre of mass) frame, not
         # the URDF link frame: move them there.
@@ -320,6 +340,10 @@ class BulletBackend(Backend):
         self._aim_position_servo()
         q, rates, extra = self._q, self._rates, self._torques
         springs = [extra[i] + spring_torque(q[i], rates[i]) for i in range(4)]
+        carried = ()
+        if self._palm_moves(path):
+            given, carried = self._palm_drag()
+            springs = [a + b for a, b in zip(springs, given)]
         mount = self._mount_command
         if self._mount and mount != self._mount_sent:  # forces over the substeps: see
             self._mount_sent = mount  # _send_motors
@@ -338,12 +362,62 @@ class BulletBackend(Backend):
                     physicsClientId=cid)
             pybullet.setJointMotorControlArray(g, self._joints, pybullet.TORQUE_CONTROL,
                                                forces=springs, physicsClientId=cid)
+            for link, force, at in carried:  # (external forces, too, last one call)
+                pybullet.applyExternalForce(g, link, force, at, pybullet.WORLD_FRAME,
+                                            physicsClientId=cid)
             pybullet.stepSimulation(physicsClientId=cid)
         self._steps += n
         self._read_state()
         if self._objects:  # first: a thrown object is the cause when fingers blow up too
             self.check_objects()
         self.check_finite(self._q, self._qd)
+
+    def _palm_moves(self, path):
+        if self._arm is not None:
+            return path is not None
+        return any(abs(v) > _STILL for v in self._mount_qd)
+
+    def _palm_drag(self):
+        """What the link damping takes from the palm's motion, given back: the finger
+        joints' torques of the forces m k (1 + |v|) u, u the velocity the palm's motion
+        gives a link's centre of mass (the damping then acts on the fingers' motion
+        relative to the palm only, as a joint's does), and the forces that cancel the
+        damping of the links the mount carries (the palm, a gantry's carriages; on an
+        arm the palm is the floating base, held by the flange's constraint)."""
+        g, cid, k = self._gripper, self._p._client, self._damping_rate
+        if self._arm is not None:
+            (vp, wp), cp = (pybullet.getBaseVelocity(g, physicsClientId=cid),
+                            pybullet.getBasePositionAndOrientation(g, physicsClientId=cid)[0])
+        else:
+            s = pybullet.getLinkState(g, self._palm_index, computeLinkVelocity=1,
+                                      physicsClientId=cid)
+            vp, wp, cp = s[6], s[7], s[0]
+        states = pybullet.getLinkStates(g, self._joints + self._carried, computeLinkVelocity=1,
+                                        physicsClientId=cid)
+        forces = []
+        for st, m in zip(states, self._finger_masses):
+            c, v = st[0], st[6]
+            r = (c[0] - cp[0], c[1] - cp[1], c[2] - cp[2])
+            u = (vp[0] + wp[1] * r[2] - wp[2] * r[1], vp[1] + wp[2] * r[0] - wp[0] * r[2],
+                 vp[2] + wp[0] * r[1] - wp[1] * r[0])
+            f = m * k * (1.0 + math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+            forces.append((c, (f * u[0], f * u[1], f * u[2])))
+        torques = []
+        for i, st in enumerate(states[:4]):  # joint i turns its link and (a base) the tip
+            o, m = st[4], pybullet.getMatrixFromQuaternion(st[5])
+            axis = (m[1], m[4], m[7])  # the joints' axis: y of the child link's frame
+            t = 0.0
+            for c, f in forces[i:i + 2 - i % 2]:
+                r = (c[0] - o[0], c[1] - o[1], c[2] - o[2])
+                t += (axis[0] * (r[1] * f[2] - r[2] * f[1]) + axis[1] * (r[2] * f[0] - r[0] * f[2])
+                      + axis[2] * (r[0] * f[1] - r[1] * f[0]))
+            torques.append(t)
+        carried = []
+        for link, st, m in zip(self._carried, states[4:], self._carried_masses):
+            v = st[6]
+            f = m * k * (1.0 + math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+            carried.append((link, (f * v[0], f * v[1], f * v[2]), st[0]))
+        return torques, carried
 
     def _advance_arm(self, n):
         """Moves the prescribed arm on by the period of n steps, its links placed at the

@@ -175,7 +175,13 @@ class DartBackend(Backend):
             j.setLimitEnforcement(True)
             j.setSpringStiffness(0, rate)
             j.setRestPosition(0, P.SPRING_REST_ANGLE - P.SPRING_PRELOAD / rate)
-            j.setDampingCoefficient(0, P.JOINT_DAMPING)
+            # No joint damping (params.JOINT_DAMPING, which Bullet applies): DART's
+            # implicit joint damping lets a SERVO joint hold past its force limit (a still
+            # base motor limited to 0.2 N m held 0.22 N m at 0.01 N m s/rad and 0.33 N m
+            # at SAKE's 0.05; without damping it gave way above 0.2, tested), the wrong
+            # physics for a tendon at its torque limit; DART's held grips are still
+            # without it (hold jitter 3e-4 rad/s).
+            j.setDampingCoefficient(0, 0.0)
             # DART's joint constraint checks the velocity limit before the servo: a
             # finger flung past the URDF's 3.67 rad/s (a squeezed object letting go)
             # stayed pinned at the limit with its servo skipped. The motors set the

@@ -191,8 +191,15 @@ class GripperController:
         self.servo_torque = held
         # The motor's speed: driving, under the springs it moves (a DC motor's quasi-static
         # speed (tau - load) / b, so that a position held against them is at rest, not a
-        # limit cycle); stuck on a grip, its free speed (the joints stall and press).
-        speed = motor_command(tau if gears.stuck else tau - self._spring_load(q))[0]
+        # limit cycle). Stuck in torque mode, on a grip, its free speed: the joints stall
+        # and press. Stuck at a position, the quasi-static speed but never paying out:
+        # the free speed there crept on past the goal until the gears let go, a saw tooth.
+        if gears.stuck and sp.mode is Mode.TORQUE:
+            speed = motor_command(tau)[0]
+        else:
+            speed = motor_command(tau - self._spring_load(q))[0]
+            if gears.stuck and speed < 0.0:
+                speed = 0.0
         if tau < 0.0:
             # Paying out, the tendon cannot push a finger open, nor hold one closed with more
             # than the springs pull on it: it only restrains them to the servo's speed. (With

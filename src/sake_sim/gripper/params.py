@@ -58,14 +58,25 @@ SPRING_REST_ANGLE = 0.0
 #: does not on the real gripper; with the rates above alone a released finger
 #: sags to ~60 deg. 0.04 N m holds them flat with margin.
 SPRING_PRELOAD = 0.04
-#: Viscous damping of the joints themselves, N m s/rad. SAKE's MuJoCo uses 0.05
-#: (HW). CHOSEN 0: while the servo is powered its motor holds the joint's speed
-#: (its back-EMF, SERVO_MOTOR_DAMPING ~0.9 at the shaft, makes it a velocity source; see
-#: servo.py), which dwarfs any bearing damping, and a released finger is slowed
-#: by back-driving the servo's gears (SERVO_BACKDRIVE_FRICTION). (Bullet could
-#: only add a damping torque held over a control period, which is unstable on
-#: the finger's smallest inertia once dt b / I > 2: b = 0.002 gives 2.7 at 10 ms.)
-JOINT_DAMPING = 0.0
+#: Viscous damping of the finger joints, N m s/rad, at the palm-L1 joint with the
+#: finger straight. CHOSEN: the most damping at which the springs still open the
+#: fingers as fast as the servo pays the tendon out (an open goal from closed, Bullet:
+#: 0.62 s at 0 and at 0.01, 0.79 s at 0.02, 1.49 s at 0.05). SAKE's MuJoCo model has
+#: 0.05 (HW), but over its own springs (BASE_SPRING_RATE) that is a time constant of
+#: 8 s: its fingers could not follow the servo open. The damping is mass-proportional:
+#: a force -k m v on each finger link's centre of mass (v relative to the palm), i.e.
+#: the joint damping matrix k sum(m J^T J) over the links; geometry.finger_damping
+#: derives the rate k from this figure, and the L1-L2 joint then gets k times its
+#: link's m r^2 (~0.0008). Why not a joint damping: Bullet applies one once per
+#: 10-substep call, unstable on the tip's inertia (dt b / I > 2 from b ~ 0.005 at
+#: 10 ms); what it applies every substep, stable at any inertia, is this damping of
+#: the links' velocities. DART leaves it out: its implicit joint damping lets a servo
+#: at its torque limit hold past that limit (backends/dart.py), and its held grips are
+#: still without it. What it is for: held between the tendon's torque limits the
+#: fingers traded angle between base and tip undamped on Bullet (its hold jitter,
+#: README); the servo's own back-EMF damping acts on the tendon's length, which that
+#: trade keeps.
+JOINT_DAMPING = 0.01
 
 # --------------------------------------------------------------------------
 # Contact (CHOSEN unless stated)
@@ -176,9 +187,12 @@ GEAR_STICK_RATIO = 1.02
 GEAR_RELEASE_PERIODS = 10
 #: Friction of the servo back-driven through its 200:1 gears, per joint, N m: all a
 #: released servo resists with, and the least a powered one does. HW gives no
-#: figure. CHOSEN: half the spring preload, so the springs still open a released
-#: gripper fully, in a few tenths of a second.
-SERVO_BACKDRIVE_FRICTION = 0.02
+#: figure. CHOSEN: the springs must still open a released gripper fully (the driver:
+#: "the springs open the fingers passively"), against this and the fingers' own
+#: weight: SPRING_PRELOAD (0.04) less the weight's largest torque (0.027) leaves
+#: 0.013; 0.01. (It was 0.02, half the preload: the fingers then stopped at ~0.4 rad
+#: once the joints' damping took away the momentum that had flung them open.)
+SERVO_BACKDRIVE_FRICTION = 0.01
 #: Fastest a finger joint can turn, rad/s: the tip (the smaller pulley) alone at the
 #: servo's no-load speed (~7.7). SAKE's URDF gives SAKE_URDF_VELOCITY_LIMIT, which its 63 rpm servo
 #: exceeds on every joint through this tendon; the URDF carries this value instead.

@@ -166,9 +166,12 @@ def gripper_body(model, ros):
             # The effort limit: what the tendon gives this joint at 100 % effort.
             effort = tendon.joint_torques(P.SERVO_TORQUE_AT_FULL_EFFORT)[
                 0 if segment == "base" else 1]
+            # The joint's share of the fingers' mass-proportional damping (JOINT_DAMPING).
+            damping = geometry.finger_damping(geometry.shape_of(model))[1][
+                0 if segment == "base" else 1]
             parts.append(_joint(joint, "revolute", parent, link, xyz, rpy, (0, 1, 0),
                                 P.JOINT_LOWER, P.JOINT_UPPER, effort,
-                                P.JOINT_VELOCITY_LIMIT, P.JOINT_DAMPING))
+                                P.JOINT_VELOCITY_LIMIT, damping))
             if not ros:
                 continue
             # The proximity sensor frame on the inner face, x along the face normal

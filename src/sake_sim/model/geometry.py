@@ -144,3 +144,23 @@ def sensor_face(segment, shape):
     # rpy (0, pitch, 0) turns frame x to (cos p, 0, -sin p) = n
     pitch = math.atan2(-n[1], n[0])
     return SensorFace((float(o[0]), 0.0, float(o[1])), pitch, rays)
+
+
+@functools.lru_cache(maxsize=None)
+def finger_damping(shape):
+    """The fingers' mass-proportional damping (params.JOINT_DAMPING): (rate k in 1/s,
+    (palm-L1 joint's, L1-L2 joint's) damping in N m s/rad with the finger straight).
+
+    A force -k m v on each link's centre of mass damps joint j by k sum(m r^2) over
+    the links it carries, r the centre of mass's distance from the joint's axis (link
+    y). k is set so that the palm-L1 joint, carrying L1 and L2 straight, gets
+    JOINT_DAMPING."""
+    def r2(centre):  # squared distance from the joint's y axis
+        return centre[0] ** 2 + centre[2] ** 2
+    base_com, _ = inertial("base", shape)
+    tip_com, _ = inertial("tip", shape)
+    tip_in_base = tuple(j + c for j, c in zip(P.TIP_JOINT_XYZ, tip_com))
+    m = P.FINGER_LINK_MASS
+    base_inertia = m * (r2(base_com) + r2(tip_in_base))
+    rate = P.JOINT_DAMPING / base_inertia
+    return rate, (P.JOINT_DAMPING, rate * m * r2(tip_com))
