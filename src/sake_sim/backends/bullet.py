@@ -404,8 +404,9 @@ class BulletBackend(Backend):
             forces.append((c, (f * u[0], f * u[1], f * u[2])))
         torques = []
         for i, st in enumerate(states[:4]):  # joint i turns its link and (a base) the tip
-            o, m = st[4], pybullet.getMatrixFromQuaternion(st[5])
-            axis = (m[1], m[4], m[7])  # the joints' axis: y of the child link's frame
+            o, (x, y, z, w) = st[4], st[5]
+            # the joints' axis: y of the child link's frame (its rotation's 2nd column)
+            axis = (2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z + w * x))
             t = 0.0
             for c, f in forces[i:i + 2 - i % 2]:
                 r = (c[0] - o[0], c[1] - o[1], c[2] - o[2])
