@@ -21,8 +21,8 @@ With ``~interface: noetic`` it speaks the later driver's interface B instead
 :mod:`sake_sim.ros.interface`.
 """
 import math
+import sys
 import threading
-import time
 
 import actionlib
 import rospy
@@ -65,6 +65,13 @@ FAULT_REPORT_PERIOD = 5.0
 #: A goal stamped further than this ahead of sim time is re-stamped, s. CHOSEN: far
 #: above a client's clock skew on one machine; a wall-clock stamp is ~1.7e9 s ahead.
 FUTURE_STAMP_TOLERANCE = 1.0
+#: The interpreter's thread switch interval in the node, s (Python's default: 5 ms).
+#: Unpaced, the physics thread never waits (ros/publishing.py), so the node's other
+#: threads (goals, cancels, services) get the interpreter when they have waited this
+#: long for it: at 5 ms a goal started 2.3 s of sim late. CHOSEN: 0.5 ms, a tenth of a
+#: 10x unpaced control period. (A yield once a period did the same, but time.sleep(0)
+#: costs ~55 us here, the kernel's timer slack on a zero sleep: 5 % of a period.)
+SWITCH_INTERVAL = 0.0005
 
 
 class GoalGuard:
@@ -438,10 +445,6 @@ class SimNode:
                         return
                     raise
             pacer.after_step(self.sim.time)
-            # Let the node's other threads (goals, cancels, services) take the interpreter
-            # once a period: unpaced, this thread never waits (ros/publishing.py), and they
-            # got it only every 5 ms switch interval (a goal then started 2.3 s of sim late).
-            time.sleep(0)
 
     def publish_states(self, stamp):
         msg = JointState()
@@ -529,6 +532,7 @@ def set_time(stamp):
 
 
 def main():
+    sys.setswitchinterval(SWITCH_INTERVAL)
     rospy.init_node("ezgripper")  # a launch file's name= overrides (interface B: ezgripper_controller)
     try:
         node = SimNode()
