@@ -342,7 +342,7 @@ def test_moving_the_palm_does_not_swing_the_open_fingers(engine):
     """The damping acts on the fingers' motion relative to the palm, as a joint's does:
     Bullet's damps each link's world velocity, and the share of the palm's motion is
     given back (bullet.py, _palm_drag). Without that, the lift's 0.2 m/s swung the open
-    fingers 1 rad against their springs' preload."""
+    fingers 0.35 rad against their springs' preload."""
     b, c = make(engine)
     c.run(0.3)
     worst = 0.0

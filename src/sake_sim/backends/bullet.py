@@ -27,7 +27,8 @@ Bullet knowledge kept here:
   of mass, mass-proportional, so stable at any inertia. Its v is the world's, so
   while the palm moves the damping of the palm's share of each link's motion is
   given back (as finger joint torques, and as forces on the links the mount
-  carries): without that the lift's 0.2 m/s swung open fingers by 1 rad.
+  carries): without that the lift's 0.2 m/s swung open fingers by 0.35 rad (1 rad
+  at SAKE's 0.05 N m s/rad).
 * Under an arm (mounts.ARMS) the arm is not part of the gripper's multibody:
   Featherstone's per-link work in every row of the MLCP made the arm-and-gripper
   body step at 2-3x the lift's, with nothing touching the arm. Its links are
