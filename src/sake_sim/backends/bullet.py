@@ -184,6 +184,9 @@ class BulletBackend(Backend):
         self._carried = [j for j in range(p.getNumJoints(g))  # the palm and carriages
                          if j not in self._joints and p.getDynamicsInfo(g, j)[0] > 0.0]
         self._carried_masses = [p.getDynamicsInfo(g, j)[0] for j in self._carried]
+        # where the palm's own state comes in _palm_drag's one read (a Cartesian mount's)
+        self._palm_state = (len(self._joints) + self._carried.index(self._palm_index)
+                            if self._palm_index in self._carried else None)
         # One batch of rays per sensor, from its finger link (model.sensors.link_rays).
         # rayTestBatch takes a link's rays in its inertial (centre of mass) frame, not
         # the URDF link frame: move them there.
@@ -386,22 +389,25 @@ class BulletBackend(Backend):
         damping of the links the mount carries (the palm, a gantry's carriages; on an
         arm the palm is the floating base, held by the flange's constraint)."""
         g, cid, k = self._gripper, self._p._client, self._damping_rate
-        if self._arm is not None:
+        states = pybullet.getLinkStates(g, self._joints + self._carried, computeLinkVelocity=1,
+                                        physicsClientId=cid)
+        if self._palm_state is None:  # an arm's palm: the floating base
             (vp, wp), cp = (pybullet.getBaseVelocity(g, physicsClientId=cid),
                             pybullet.getBasePositionAndOrientation(g, physicsClientId=cid)[0])
         else:
-            s = pybullet.getLinkState(g, self._palm_index, computeLinkVelocity=1,
-                                      physicsClientId=cid)
+            s = states[self._palm_state]
             vp, wp, cp = s[6], s[7], s[0]
-        states = pybullet.getLinkStates(g, self._joints + self._carried, computeLinkVelocity=1,
-                                        physicsClientId=cid)
+
+        def rate(m, v):  # pybullet's damping force per unit velocity: m k (1 + |v|)
+            return m * k * (1.0 + math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+
         forces = []
         for st, m in zip(states, self._finger_masses):
             c, v = st[0], st[6]
             r = (c[0] - cp[0], c[1] - cp[1], c[2] - cp[2])
             u = (vp[0] + wp[1] * r[2] - wp[2] * r[1], vp[1] + wp[2] * r[0] - wp[0] * r[2],
                  vp[2] + wp[0] * r[1] - wp[1] * r[0])
-            f = m * k * (1.0 + math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+            f = rate(m, v)
             forces.append((c, (f * u[0], f * u[1], f * u[2])))
         torques = []
         for i, st in enumerate(states[:4]):  # joint i turns its link and (a base) the tip
@@ -417,7 +423,7 @@ class BulletBackend(Backend):
         carried = []
         for link, st, m in zip(self._carried, states[4:], self._carried_masses):
             v = st[6]
-            f = m * k * (1.0 + math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+            f = rate(m, v)
             carried.append((link, (f * v[0], f * v[1], f * v[2]), st[0]))
         return torques, carried
 
