@@ -91,6 +91,22 @@ def test_the_mesh_fingers_close_on_the_wide_coffee_can_from_above(engine):
     b.close()
 
 
+def test_dart_meshes_grip_a_box_object_with_few_shallow_contacts():
+    """On DART's mesh model (ODE's detector) a box object collides as its 12 triangles:
+    ODE's box-trimesh collider gave 76-80 contacts between the two fingertips' pieces
+    and the cracker box, ~2.4 ms a step and up to 11.7 mm deep; trimesh-trimesh gives
+    a few. The proximity rays still see the box (test above, the foam brick)."""
+    b = backends.create("dart", model="mesh")
+    b.load(scene_for("cracker_box"))
+    c = GripperController(b)
+    command(c, 0.0, 100.0, 1.5)
+    contacts = b.contacts()
+    assert min(finger_forces(b)) > 5.0  # both fingers press the box
+    assert len(contacts) <= 16, len(contacts)
+    assert max(ct.penetration for ct in contacts) < 0.002
+    b.close()
+
+
 @pytest.mark.parametrize("model", ["boxes", "mesh"])
 def test_a_hard_close_in_free_air_opens_again(engine, model):
     """Half open, a hard close, a full open: the fingers close and open again. On

@@ -15,11 +15,14 @@ keeps commands and external forces between steps. DART's joint constraint
 skips the servo while a joint sits on (or a hair past) a limit, so a motor
 driving a joint off its stop would never move it: that stop is lifted while
 the joint's motor drives it off (faster than a creep), until it is well inside. The velocity limits are lifted for the same
-reason (see load).
+reason (see load). Under ODE's detector with the mesh model, box objects collide as
+12-triangle meshes (ODE's box-trimesh contacts were many and deep) and the rays see
+a plain box in their place (Bullet's ray cast misses a MeshShape).
 """
 import math
 import operator
 import os
+from xml.sax.saxutils import quoteattr
 
 import dartpy as dart
 import numpy as np
@@ -56,6 +59,24 @@ _LEAVING_SPEED = 0.05
 #: ... inside by this much, rad: DART still skipped the servo a hair inside a stop
 #: (a tip driven off it at 0.5 rad/s one step at a time never left). CHOSEN.
 _INSIDE = 0.01
+
+
+def _box_mesh(size):
+    """A box of ``size`` (m) as a MeshShape of its 12 triangles. dartpy builds a
+    MeshShape only from a loaded mesh, so the box goes through an STL (trimesh) and
+    DART's URDF loader; the mesh is in memory once parsed."""
+    import tempfile
+
+    import trimesh
+    with tempfile.TemporaryDirectory(prefix="sake_box_") as d:
+        path = os.path.join(d, "box.stl")
+        trimesh.creation.box(extents=size).export(path)
+        urdf = ('<robot name="box"><link name="box"><collision><geometry>'
+                '<mesh filename=%s/></geometry></collision></link></robot>' % quoteattr(path))
+        sk = dart.utils.DartLoader().parseSkeletonString(urdf, dart.common.Uri.createFromPath(path))
+        if sk is None:
+            raise RuntimeError("DART could not load a box mesh of size %s" % (size,))
+        return sk.getBodyNode(0).getShapeNode(0).getShape()
 
 
 def _detector(name):
@@ -131,6 +152,12 @@ class DartBackend(Backend):
         if collision_detector not in COLLISION_DETECTORS:
             _detector(collision_detector)  # raises with the list of choices
         self.collision_detector = collision_detector
+        #: Box objects collide as meshes where the gripper does under ODE's detector:
+        #: ODE's box-trimesh collider returns a contact per touching triangle (76-80 on a
+        #: cracker box between two fingertips' pieces: ~2.4 ms a step, 11 mm deep), its
+        #: trimesh-trimesh one a few (6: ~0.15 ms, < 1 mm). See _box_mesh.
+        self._boxes_as_meshes = (collision_detector == "ode"
+                                 and geometry.shape_of(self.model) == "mesh")
         self._world = None
         self._arm = None  # the prescribed arm under an arm mount (mounts.ARMS)
 
@@ -281,10 +308,14 @@ class DartBackend(Backend):
         if self._welded_root is not None:  # an arm's base standing on the floor
             for sk in surfaces:
                 solver_filter.addBodyNodePairToBlackList(self._welded_root, sk.getBodyNode(0))
+        self._ray_targets = {}  # object name -> the shape node the rays see, if not its own
         for spec in scene.objects:
             sk = self._make_object(spec)
             self._objects[spec.name] = sk
-            self._sensed.addShapeFramesOf(sk.getBodyNode(0))
+            if spec.name in self._ray_targets:
+                self._sensed.addShapeFrame(self._ray_targets[spec.name])
+            else:
+                self._sensed.addShapeFramesOf(sk.getBodyNode(0))
         # The group's contents never change after load: update it once per sample
         # rather than at each of the 12 ray casts (47 instead of 59 us a sample).
         self._sensed.setAutomaticUpdate(False)
@@ -349,7 +380,8 @@ class DartBackend(Backend):
         m = spec.mass
         if spec.shape == "box":
             x, y, z = spec.size
-            shape = dart.dynamics.BoxShape(np.array(spec.size))
+            shape = (_box_mesh(spec.size) if self._boxes_as_meshes
+                     else dart.dynamics.BoxShape(np.array(spec.size)))
             moments = (m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12)
         elif spec.shape == "cylinder":
             r, h = 0.5 * spec.size[0], spec.size[1]
@@ -363,6 +395,11 @@ class DartBackend(Backend):
         else:
             raise ValueError("unknown shape %r" % spec.shape)
         self._add_shape(bn, shape, P.OBJECT_FRICTION, spec.rgba)
+        if spec.shape == "box" and self._boxes_as_meshes:
+            # Bullet's detector casts no rays against a MeshShape: the sensors see the
+            # box itself, in a shape node with no aspect (nothing collides with it).
+            self._ray_targets[spec.name] = bn.createShapeNode(
+                dart.dynamics.BoxShape(np.array(spec.size)))
         inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
         bn.setInertia(inertia)
         # No rolling resistance in DART: damp the free joint's rotation (its DOFs 0-2)
