@@ -112,7 +112,8 @@ def test_a_hard_close_in_free_air_opens_again(engine, model):
     """Half open, a hard close, a full open: the fingers close and open again. On
     DART's meshes ODE's trimesh contact had sunk the tips 28 mm into each other and
     locked them there (the open left them at 63 %), or the solve diverged; the
-    fingers no longer collide with each other there (backends/dart.py)."""
+    fingers' pieces no longer collide with each other there, their boxes do
+    (backends/dart.py)."""
     b = backends.create(engine, model=model)
     b.load(scene_for("empty"))
     c = GripperController(b)
@@ -138,17 +139,23 @@ def test_springs_open_a_released_gripper(engine):
     assert max(b.joint_positions()) < 0.05  # open
 
 
-def test_hard_close_without_object_closes_until_the_tips_meet(engine):
+@pytest.mark.parametrize("model", ["boxes", "mesh"])
+def test_hard_close_without_object_closes_until_the_tips_meet(engine, model):
     """The close runs until the fingers stop on each other, tips curled together.
-    With box fingers and four force-limited motors the final pose is not unique:
-    DART ends symmetric (tip ends ~5 mm apart), Bullet with one finger pushed
-    back by the other (~5 cm apart); both from 28 cm open."""
-    b, c = make(engine)
+    With four force-limited motors the final pose is not unique: DART ends
+    symmetric (tip ends ~5 mm apart), Bullet with one finger pushed back by the
+    other (~5 cm apart); both from 28 cm open. The fingers stop *on each other*:
+    a base is pushed back (on DART's meshes, before the finger boxes, they closed
+    through each other, every joint at ~1.92-1.94 rad)."""
+    b = backends.create(engine, model=model)
+    b.load(scene_for("empty"))
+    c = GripperController(b)
     gap_open = tip_gap(b)
     r = command(c, 0.0, 100.0, 2.5)
     assert r is not None and r.stalled  # stopped on the fingers, not on a timeout
     assert c.tendon > 0.7 * P.CLOSURE_MAX
     assert min(b.joint_positions()[1::2]) > 1.5  # both tips curled
+    assert min(b.joint_positions()[0::2]) < 1.5  # a base pushed back by the other finger
     assert tip_gap(b) < 0.06 < 0.25 < gap_open  # the fingertips come together
 
 

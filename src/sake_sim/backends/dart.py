@@ -17,7 +17,8 @@ driving a joint off its stop would never move it: that stop is lifted while
 the joint's motor drives it off (faster than a creep), until it is well inside. The velocity limits are lifted for the same
 reason (see load). Under ODE's detector with the mesh model, box objects collide as
 12-triangle meshes (ODE's box-trimesh contacts were many and deep) and the rays see
-a plain box in their place (Bullet's ray cast misses a MeshShape).
+a plain box in their place (Bullet's ray cast misses a MeshShape); the two fingers
+meet each other through boxes of the box model's size (ODE's trimesh pairs sank).
 """
 import math
 import operator
@@ -253,15 +254,21 @@ class DartBackend(Backend):
             self._box_collision(bn)
         # getCollisionOption() is a copy, but its filter is the solver's own (shared).
         solver_filter = w.getConstraintSolver().getCollisionOption().collisionFilter
+        self._finger_boxes = []
         if geometry.shape_of(self.model) == "mesh" and self.collision_detector != "bullet":
-            # The two fingers do not touch each other on meshes (but through Bullet's
-            # slow detector): ODE's (and FCL's) trimesh pairs let the tips sink 28 mm
-            # into each other in a free close, and the fingers then stayed locked (a
-            # 100 % open goal left them at 63 %) or the solve diverged (1418 contacts
+            # The two fingers' pieces do not touch each other on meshes (but through
+            # Bullet's slow detector): ODE's (and FCL's) trimesh pairs let the tips sink
+            # 28 mm into each other in a free close, and the fingers then stayed locked
+            # (a 100 % open goal left them at 63 %) or the solve diverged (1418 contacts
             # over 44 piece pairs) closing from half open. Objects between them still
-            # touch both.
+            # touch both. The fingers meet each other as the box model's links do: a
+            # box per finger link (its mesh's extent) on a welded body that touches only
+            # the other finger's boxes (ODE's box-box collider is sound). Without them a
+            # free close closed the fingers through each other (closure 0.99).
             for a, b in _CROSS_FINGER_PAIRS:
                 solver_filter.addBodyNodePairToBlackList(g.getBodyNode(a), g.getBodyNode(b))
+            self._finger_boxes = [self._finger_box(g.getBodyNode(names.link_of(f, s)), s)
+                                  for f in names.FINGERS for s in names.SEGMENTS]
         self._welded_root = None
         if any(bn.getNumShapeNodes() for bn in mount_links):
             # its contacts with the floor do nothing
@@ -274,7 +281,7 @@ class DartBackend(Backend):
                 for b in others:
                     if a is not b:
                         solver_filter.addBodyNodePairToBlackList(a, b)
-        for bn_name in names.GRIPPER_LINKS:
+        for bn_name in names.GRIPPER_LINKS + tuple(b.getName() for b in self._finger_boxes):
             bn = g.getBodyNode(bn_name)
             for i in range(bn.getNumShapeNodes()):
                 sn = bn.getShapeNode(i)
@@ -316,6 +323,7 @@ class DartBackend(Backend):
                 self._sensed.addShapeFrame(self._ray_targets[spec.name])
             else:
                 self._sensed.addShapeFramesOf(sk.getBodyNode(0))
+        self._isolate_finger_boxes(solver_filter)
         # The group's contents never change after load: update it once per sample
         # rather than at each of the 12 ray casts (47 instead of 59 us a sample).
         self._sensed.setAutomaticUpdate(False)
@@ -344,6 +352,36 @@ class DartBackend(Backend):
             new.setRelativeTransform(centre)
             new.createCollisionAspect()
             new.createDynamicsAspect()
+
+    @staticmethod
+    def _finger_box(link, segment):
+        """The box model's box of a finger link, on a body welded to it (1 mg: DART
+        needs a mass) so that a collision filter can tell it from the link's pieces."""
+        _, bn = link.createWeldJointAndBodyNodePair()
+        bn.setName(link.getName() + "_box")
+        bn.setInertia(dart.dynamics.Inertia(1e-6, np.zeros(3), np.eye(3) * 1e-12))
+        size, centre = geometry.box_of(geometry.EXTENTS[segment])
+        sn = bn.createShapeNode(dart.dynamics.BoxShape(np.array(size)))
+        sn.setRelativeTranslation(np.array(centre))
+        sn.createCollisionAspect()
+        sn.createDynamicsAspect()
+        return bn
+
+    def _isolate_finger_boxes(self, solver_filter):
+        """The finger boxes touch the other finger's boxes and nothing else."""
+        boxes = self._finger_boxes
+        if not boxes:
+            return
+        finger_of = {bn.getName(): k // len(names.SEGMENTS) for k, bn in enumerate(boxes)}
+        w = self._world
+        for i in range(w.getNumSkeletons()):
+            sk = w.getSkeleton(i)
+            for j in range(sk.getNumBodyNodes()):
+                other = sk.getBodyNode(j)
+                for box in boxes:
+                    if finger_of.get(other.getName(), finger_of[box.getName()]) == \
+                            finger_of[box.getName()]:
+                        solver_filter.addBodyNodePairToBlackList(box, other)
 
     def _static_box(self, name, size, centre, friction):
         sk = dart.dynamics.Skeleton(name)

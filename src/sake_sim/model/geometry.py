@@ -24,9 +24,10 @@ MODELS = ("boxes", "mesh", "raw-mesh")
 #: inner faces slope away, curl past the rim of the wide coffee can without
 #: touching it. See urdf/README.md. Since Algorithm 1 presses when a tip reaches its
 #: stop beyond a sensor-stopped base (its addition 2) the mesh model holds the coffee
-#: can too (20/20 at 5 mm on both engines), but DART runs it on box-shaped objects at
-#: 0.1x real time with 11 mm of penetration, and it costs 1.4-2.2x the time per step:
-#: boxes stay the default.
+#: can too (20/20 at 5 mm on both engines), and since session 11 DART holds every
+#: object with it (box-shaped ones collide as meshes there: they ran at 0.1x real time
+#: with 11 mm of penetration), but it costs 1.4-2.2x the time per step: boxes stay the
+#: default.
 DEFAULT_MODEL = "boxes"
 
 EXTENTS = {"palm": P.PALM_EXTENT, "base": P.BASE_LINK_EXTENT, "tip": P.TIP_LINK_EXTENT}
