@@ -1,5 +1,6 @@
 """One contract suite, run on every engine: what the core may rely on."""
 import math
+import os
 
 import pytest
 
@@ -199,6 +200,31 @@ def test_a_sensor_fires_in_range_before_contact_and_not_beyond(engine, model):
         only = b.proximity_distances((0,))
         assert only[0] == d[0] and all(math.isnan(x) for x in only[1:])
         assert all(math.isnan(x) for x in b.proximity_distances(()))
+
+
+@pytest.mark.parametrize("model", ["boxes", "mesh"])
+def test_a_sensor_sees_a_mesh_object(engine, model):
+    """A URDF object made of a mesh (test/assets/cube_20mm: its top 15 mm above its
+    origin) 3 mm under a face reads 3 mm, 2 cm under it nothing. On DART the rays go
+    through Bullet's ray cast, which misses a MeshShape (a ray through a 10 cm box
+    mesh "hit" 14 cm below it), so they meet the URDF's triangles there: before,
+    DART's sensors never saw such an object."""
+    cube = os.path.join(os.path.dirname(__file__), "assets", "cube_20mm.urdf")
+    b = backends.create(engine, model=model)
+    b.load(scene_for(cube))
+    name = b.scene.objects[0].name
+    sensor = names.SENSORS[0]
+    for gap, fires in ((0.003, True), (0.02, False)):
+        px, py, pz = _face_point(b, sensor, gap)
+        b.set_object_pose(name, (px, py, pz - 0.015))
+        b.set_joint_torques((0.0,) * 4)
+        b.step()
+        d = b.proximity_distances()[0]
+        if fires:
+            assert d == pytest.approx(gap, abs=0.0015)
+        else:
+            assert math.isinf(d)
+    b.close()
 
 
 def test_contacts_are_reported_on_the_finger_links(grasps, engine):

@@ -272,3 +272,16 @@ def test_the_descriptions_package_uris_resolve_as_rviz_resolves_them():
     for uri in uris:
         assert uri.startswith("package://%s/" % build_urdf.PACKAGE)
         assert os.path.isfile(os.path.join(base, uri[len("package://%s/" % build_urdf.PACKAGE):]))
+
+
+def test_first_hits_gives_the_nearest_face_of_a_mesh_along_each_ray():
+    """The ray-triangle test DART's sensors use on meshes: a 10 cm cube's nearest face
+    from either side, a ray along a face's middle, and a miss."""
+    import trimesh
+    cube = np.asarray(trimesh.creation.box(extents=(0.1, 0.1, 0.1)).triangles)
+    starts = [(0, 0, 1), (0, 0, -1), (0.2, 0.01, 0.02), (1, 1, 1), (0, 0, 1)]
+    ends = [(0, 0, -1), (0, 0, 1), (-0.2, 0.01, 0.02), (2, 2, 2), (0, 0, 0.06)]
+    f = sensors.first_hits(starts, ends, cube)
+    assert f[:3] == pytest.approx([0.475, 0.475, 0.375])
+    assert math.isinf(f[3]) and math.isinf(f[4])  # beside it; short of its top
+    assert math.isinf(sensors.first_hits(starts, ends, np.zeros((0, 3, 3)))[0])

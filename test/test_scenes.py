@@ -7,7 +7,7 @@ import pytest
 from sake_sim import backends
 from sake_sim.gripper import params as P
 from sake_sim.model import names
-from sake_sim.scenes.extent import urdf_extent
+from sake_sim.scenes.extent import mesh_triangles, urdf_extent
 from sake_sim.scenes.objects import PALM_DEPTH, scene_for
 from sake_sim.scenes.scene_file import load_scene
 
@@ -174,3 +174,14 @@ def test_the_table_is_static_and_objects_rest_on_it_in_each_engine(engine, tmp_p
         b.step(10)  # 1 s
     assert b.object_pose("soup_can")[0] == pytest.approx(start, abs=1e-3)
     b.close()
+
+
+def test_mesh_triangles_are_the_urdfs_collision_mesh_in_its_link_frame():
+    """What DART's proximity rays meet in place of a mesh (backends/dart.py): the
+    20 mm cube's 12 triangles, 5 mm above the link origin; none for primitives."""
+    tri = mesh_triangles(os.path.join(ASSETS, "cube_20mm.urdf"))
+    assert tri.shape == (12, 3, 3)
+    points = tri.reshape(-1, 3)
+    assert points.min(0) == pytest.approx((-0.01, -0.01, -0.005))
+    assert points.max(0) == pytest.approx((0.01, 0.01, 0.015))
+    assert mesh_triangles(os.path.join(ASSETS, "pipe_90mm.urdf")).shape == (0, 3, 3)

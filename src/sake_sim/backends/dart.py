@@ -17,8 +17,10 @@ driving a joint off its stop would never move it: that stop is lifted while
 the joint's motor drives it off (faster than a creep), until it is well inside. The velocity limits are lifted for the same
 reason (see load). Under ODE's detector with the mesh model, box objects collide as
 12-triangle meshes (ODE's box-trimesh contacts were many and deep) and the rays see
-a plain box in their place (Bullet's ray cast misses a MeshShape); the two fingers
-meet each other through boxes of the box model's size (ODE's trimesh pairs sank).
+a plain box in their place (Bullet's ray cast, DART's only one, misses a MeshShape:
+the rays meet a URDF object's mesh triangles in Python instead, sensors.first_hits);
+the two fingers meet each other through boxes of the box model's size (ODE's trimesh
+pairs sank).
 """
 import math
 import operator
@@ -33,9 +35,10 @@ from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
-from sake_sim.model.sensors import distance_from_fraction
+from sake_sim.model.sensors import RAY_LENGTH, distance_from_fraction, first_hits
 from sake_sim.mounts import ARMS, DEFAULT_MOUNT
 from sake_sim.mounts.prescribed import PrescribedArm
+from sake_sim.scenes import extent
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
 #: The collision detector per gripper shape. CHOSEN by measurement (urdf/README.md):
@@ -78,6 +81,11 @@ def _box_mesh(size):
         if sk is None:
             raise RuntimeError("DART could not load a box mesh of size %s" % (size,))
         return sk.getBodyNode(0).getShapeNode(0).getShape()
+
+
+def _collision_shape_nodes(bn):
+    return [bn.getShapeNode(i) for i in range(bn.getNumShapeNodes())
+            if bn.getShapeNode(i).hasCollisionAspect()]
 
 
 def _detector(name):
@@ -315,12 +323,14 @@ class DartBackend(Backend):
         if self._welded_root is not None:  # an arm's base standing on the floor
             for sk in surfaces:
                 solver_filter.addBodyNodePairToBlackList(self._welded_root, sk.getBodyNode(0))
-        self._ray_targets = {}  # object name -> the shape node the rays see, if not its own
+        self._ray_targets = {}  # object name -> the shape nodes the rays see, if not its own
+        self._ray_meshes = []  # (body node, triangles in its frame, centre, radius)
         for spec in scene.objects:
             sk = self._make_object(spec)
             self._objects[spec.name] = sk
             if spec.name in self._ray_targets:
-                self._sensed.addShapeFrame(self._ray_targets[spec.name])
+                for sn in self._ray_targets[spec.name]:
+                    self._sensed.addShapeFrame(sn)
             else:
                 self._sensed.addShapeFramesOf(sk.getBodyNode(0))
         self._isolate_finger_boxes(solver_filter)
@@ -409,6 +419,19 @@ class DartBackend(Backend):
                 raise ValueError("DART could not load %s" % spec.urdf)
             sk.setName(spec.name)
             self._world.addSkeleton(sk)
+            triangles = extent.mesh_triangles(spec.urdf)
+            if len(triangles):
+                # Bullet's ray cast (DART's only one) hits a MeshShape at the wrong place
+                # or not at all (a ray through a 10 cm box mesh "hit" 14 cm below it):
+                # the rays meet these triangles instead (proximity_distances).
+                points = triangles.reshape(-1, 3)
+                centre = 0.5 * (points.min(0) + points.max(0))
+                radius = float(np.linalg.norm(points - centre, axis=1).max())
+                self._ray_meshes.append((sk.getBodyNode(0), triangles, centre, radius))
+                self._ray_targets[spec.name] = [
+                    sn for i in range(sk.getNumBodyNodes())
+                    for sn in _collision_shape_nodes(sk.getBodyNode(i))
+                    if not isinstance(sn.getShape(), dart.dynamics.MeshShape)]
             return sk
         sk = dart.dynamics.Skeleton(spec.name)
         if spec.fixed:  # welded to the world where set_object_pose puts it
@@ -436,8 +459,8 @@ class DartBackend(Backend):
         if spec.shape == "box" and self._boxes_as_meshes:
             # Bullet's detector casts no rays against a MeshShape: the sensors see the
             # box itself, in a shape node with no aspect (nothing collides with it).
-            self._ray_targets[spec.name] = bn.createShapeNode(
-                dart.dynamics.BoxShape(np.array(spec.size)))
+            self._ray_targets[spec.name] = [bn.createShapeNode(
+                dart.dynamics.BoxShape(np.array(spec.size)))]
         inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
         bn.setInertia(inertia)
         # No rolling resistance in DART: damp the free joint's rotation (its DOFs 0-2)
@@ -609,6 +632,15 @@ class DartBackend(Backend):
                     f = result.mRayHits[0].mFraction
                     if f < best:
                         best = f
+            for body, triangles, centre, radius in self._ray_meshes:
+                T = body.getTransform().matrix()
+                R, t = T[:3, :3], T[:3, 3]
+                local = (world - t) @ R  # the rays in the object's frame
+                if np.linalg.norm(local - centre, axis=1).min() > radius + RAY_LENGTH:
+                    continue  # out of reach
+                f = float(first_hits(local[:n], local[n:], triangles).min())
+                if f < best:
+                    best = f
             out[i] = distance_from_fraction(best) if best < math.inf else math.inf
         return tuple(out)
 

@@ -8,6 +8,8 @@ PROXIMITY_RANGE out of it.
 """
 import math
 
+import numpy as np
+
 from sake_sim.gripper import params as P
 from sake_sim.model import geometry, names
 from sake_sim.model.geometry import DEFAULT_MODEL
@@ -68,3 +70,28 @@ def pose_in_link(model, sensor):
 def distance_from_fraction(fraction):
     """Distance from the face for a ray hit at ``fraction`` of RAY_LENGTH, m (>= 0)."""
     return max(fraction * RAY_LENGTH - P.PROXIMITY_RAY_INSET, 0.0)
+
+
+def first_hits(starts, ends, triangles):
+    """Per ray from ``starts[i]`` to ``ends[i]`` (k x 3), the fraction of its length at
+    which it first meets one of ``triangles`` (n x 3 x 3), inf where it meets none
+    (Moller-Trumbore, both faces). For meshes an engine's own ray cast misses."""
+    starts, ends = np.asarray(starts, float), np.asarray(ends, float)
+    out = np.full(len(starts), math.inf)
+    if not len(triangles):
+        return out
+    v0 = triangles[:, 0]
+    e1, e2 = triangles[:, 1] - v0, triangles[:, 2] - v0
+    d = (ends - starts)[:, None, :]  # k x 1 x 3
+    p = np.cross(d, e2)  # k x n x 3
+    det = np.einsum("ij,kij->ki", e1, p)
+    ok = np.abs(det) > 1e-15
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = starts[:, None, :] - v0  # k x n x 3
+    u = np.einsum("kij,kij->ki", s, p) * inv
+    q = np.cross(s, e1)
+    v = np.einsum("kj,kij->ki", d[:, 0], q) * inv
+    t = np.einsum("ij,kij->ki", e2, q) * inv
+    hit = ok & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t >= 0.0) & (t <= 1.0)
+    t = np.where(hit, t, math.inf)
+    return t.min(axis=1)

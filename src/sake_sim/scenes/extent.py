@@ -44,26 +44,29 @@ def _geometry_points(geom, base_dir, path):
         return np.array([[sx, sy, sz] for sx in (-r, r) for sy in (-r, r) for sz in (-r, r)])
     if mesh is not None:
         import trimesh
-        name = mesh.get("filename", "")
-        if name.startswith("file://"):
-            name = name[len("file://"):]
-        if name.startswith("package://"):
-            raise ValueError("%s: package:// meshes are not supported in object files; use a "
-                             "path relative to the URDF" % path)
-        file = name if os.path.isabs(name) else os.path.join(base_dir, name)
-        if not os.path.isfile(file):
-            raise ValueError("%s: collision mesh %s does not exist" % (path, file))
         scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
-        loaded = trimesh.load(file, force="mesh")
+        loaded = trimesh.load(_mesh_file(mesh, base_dir, path), force="mesh")
         return np.asarray(loaded.vertices) * scale
     raise ValueError("%s: a collision without box, cylinder, sphere or mesh" % path)
 
 
-@functools.lru_cache(maxsize=None)
-def urdf_extent(path):
-    """Axis-aligned extent of a URDF object's collision geometry in its root link's
-    frame, ((xmin, xmax), (ymin, ymax), (zmin, zmax)), m: every link reached from the
-    root by fixed joints (movable ones at their zero). Engine-free: parsed here."""
+def _mesh_file(mesh, base_dir, path):
+    name = mesh.get("filename", "")
+    if name.startswith("file://"):
+        name = name[len("file://"):]
+    if name.startswith("package://"):
+        raise ValueError("%s: package:// meshes are not supported in object files; use a "
+                         "path relative to the URDF" % path)
+    file = name if os.path.isabs(name) else os.path.join(base_dir, name)
+    if not os.path.isfile(file):
+        raise ValueError("%s: collision mesh %s does not exist" % (path, file))
+    return file
+
+
+def _collisions(path):
+    """(geometry element, its 4x4 pose in the root link's frame, the URDF's folder) of
+    every collision of the links reached from the root by fixed joints (movable ones
+    at their zero)."""
     try:
         root = ET.parse(path).getroot()
     except (ET.ParseError, OSError) as e:
@@ -79,20 +82,47 @@ def urdf_extent(path):
     if len(roots) != 1:
         raise ValueError("URDF %s: expected one root link, found %d" % (path, len(roots)))
     base_dir = os.path.dirname(os.path.abspath(path))
-    points = []
+    out = []
     stack = [(roots[0], np.eye(4))]
     while stack:
         name, T = stack.pop()
         for col in links[name].findall("collision") if name in links else ():
             geom = col.find("geometry")
-            if geom is None:
-                continue
-            local = _geometry_points(geom, base_dir, path)
-            M = T @ _origin(col)
-            points.append(local @ M[:3, :3].T + M[:3, 3])
+            if geom is not None:
+                out.append((geom, T @ _origin(col), base_dir))
         stack.extend((c, T @ o) for c, o in children.get(name, ()))
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def urdf_extent(path):
+    """Axis-aligned extent of a URDF object's collision geometry in its root link's
+    frame, ((xmin, xmax), (ymin, ymax), (zmin, zmax)), m: every link reached from the
+    root by fixed joints (movable ones at their zero). Engine-free: parsed here."""
+    points = []
+    for geom, M, base_dir in _collisions(path):
+        local = _geometry_points(geom, base_dir, path)
+        points.append(local @ M[:3, :3].T + M[:3, 3])
     if not points:
         raise ValueError("URDF %s has no collision geometry" % path)
     pts = np.vstack(points)
     lo, hi = pts.min(0), pts.max(0)
     return tuple((float(a), float(b)) for a, b in zip(lo, hi))
+
+
+@functools.lru_cache(maxsize=None)
+def mesh_triangles(path):
+    """The triangles of a URDF object's mesh collisions in its root link's frame, an
+    (n, 3, 3) array, m (n = 0 without meshes): what a ray cast that misses meshes
+    (DART's) tests the proximity rays against. Links as urdf_extent."""
+    import trimesh
+    out = []
+    for geom, M, base_dir in _collisions(path):
+        mesh = geom.find("mesh")
+        if mesh is None:
+            continue
+        file = _mesh_file(mesh, base_dir, path)
+        scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
+        tri = np.asarray(trimesh.load(file, force="mesh").triangles) * scale
+        out.append(tri @ M[:3, :3].T + M[:3, 3])
+    return np.concatenate(out) if out else np.zeros((0, 3, 3))
