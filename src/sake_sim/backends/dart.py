@@ -457,8 +457,9 @@ class DartBackend(Backend):
             raise ValueError("unknown shape %r" % spec.shape)
         self._add_shape(bn, shape, P.OBJECT_FRICTION, spec.rgba)
         if spec.shape == "box" and self._boxes_as_meshes:
-            # Bullet's detector casts no rays against a MeshShape: the sensors see the
-            # box itself, in a shape node with no aspect (nothing collides with it).
+            # Bullet's ray cast misses a MeshShape (see the URDF objects above): the
+            # sensors see the box itself, in a shape node with no aspect (nothing
+            # collides with it).
             self._ray_targets[spec.name] = [bn.createShapeNode(
                 dart.dynamics.BoxShape(np.array(spec.size)))]
         inertia = dart.dynamics.Inertia(m, np.zeros(3), np.diag(moments))
