@@ -9,7 +9,9 @@ from control_msgs.msg import GripperCommand, GripperCommandGoal
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
-from rostest_helpers import ACTION, action_client
+from rostest_helpers import ACTION, JointWatcher, action_client, connected, wait_for_joint
+
+LIFT_JOINT = "left_ezgripper_lift"
 
 
 
@@ -20,7 +22,10 @@ class GraspSequence(unittest.TestCase):
         cls.client = action_client(ACTION)
         cls.pose = None
         rospy.Subscriber(ACTION + "/objects/soup_can", PoseStamped, cls._on_pose, queue_size=5)
-        cls.lift = rospy.Publisher(ACTION + "/lift", Float64, queue_size=1, latch=True)
+        cls.joints = JointWatcher()
+        cls.joints.wait()
+        cls.lift = connected(rospy.Publisher(ACTION + "/lift", Float64, queue_size=1,
+                                             latch=True))
 
     @classmethod
     def _on_pose(cls, msg):
@@ -42,7 +47,10 @@ class GraspSequence(unittest.TestCase):
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         self.assertTrue(res.stalled)  # stopped on the object, short of closed
         self.lift.publish(Float64(0.10))
-        rospy.sleep(1.5)
+        # The lift's own time (a 10 cm minimum-jerk move at 0.2 m/s, ~0.95 s), not a
+        # fixed sleep: an unpaced simulator runs on while the message travels.
+        wait_for_joint(self.joints, LIFT_JOINT, lambda z: z > 0.099)
+        rospy.sleep(0.2)
         self.assertGreater(self.pose.z - z0, 0.08)
         rospy.sleep(2.0)  # hold
         self.assertGreater(self.pose.z - z0, 0.08)

@@ -14,7 +14,7 @@ from rosgraph_msgs.msg import Log
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty
 
-from rostest_helpers import ACTION, JointWatcher, action_client, goal
+from rostest_helpers import ACTION, JointWatcher, action_client, connected, goal
 
 class Reliability(unittest.TestCase):
     @classmethod
@@ -26,7 +26,8 @@ class Reliability(unittest.TestCase):
         rospy.wait_for_service(ACTION + "/calibrate", timeout=60)
         cls.joints = JointWatcher()
         cls.joints.wait()
-        cls.lift = rospy.Publisher(ACTION + "/lift", Float64, queue_size=1, latch=True)
+        cls.lift = connected(rospy.Publisher(ACTION + "/lift", Float64, queue_size=1,
+                                             latch=True))
 
     def send(self, position, effort, timeout=30.0):
         self.client.send_goal(goal(position, effort))

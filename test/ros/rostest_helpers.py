@@ -56,6 +56,34 @@ class JointWatcher:
         return [msg.position[i] for i in idx]
 
 
+def connected(publisher, timeout=30.0):
+    """Waits (wall clock) until ``publisher`` has a subscriber, and returns it. A
+    publisher's connection is made after it is created; against an unpaced simulator a
+    message sent before (latched) came a second of sim time late, and the lift of
+    grasp_sequence had not started when the test looked (1 run in ~10)."""
+    end = time.monotonic() + timeout
+    while publisher.get_num_connections() == 0:
+        if time.monotonic() > end:
+            raise AssertionError("nobody subscribes to " + publisher.resolved_name)
+        time.sleep(0.002)
+    return publisher
+
+
+def wait_for_joint(watcher, joint, reached, timeout=10.0):
+    """The position of ``joint`` once ``reached(position)`` holds in a fresh joint_states,
+    waiting up to ``timeout`` s of sim time; AssertionError with the last reading if not."""
+    end = rospy.Time.now() + rospy.Duration(timeout)
+    while not rospy.is_shutdown():
+        msg = watcher.fresh()
+        q = msg.position[msg.name.index(joint)]
+        if reached(q):
+            return q
+        if rospy.Time.now() > end:
+            raise AssertionError("%s at %.4f after %.0f s" % (joint, q, timeout))
+        rospy.sleep(0.05)
+    raise AssertionError("shut down")
+
+
 def goal(position, effort):
     """A GripperCommand goal in the driver's units (interface A: percent)."""
     return GripperCommandGoal(command=GripperCommand(position=position, max_effort=effort))
