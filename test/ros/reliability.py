@@ -50,8 +50,8 @@ class Reliability(unittest.TestCase):
         self.assertEqual(len(done), 3, "a calibrate call never returned")
 
     def test_6_a_future_stamped_goal_does_not_block_later_goals(self):
-        raw = rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal, queue_size=1)
-        rospy.sleep(1.0)
+        raw = connected(rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal,
+                                        queue_size=1))
         msg = GripperCommandActionGoal()
         msg.goal_id.id = "wall-clock-goal"
         msg.goal_id.stamp = rospy.Time.from_sec(1.8e9)
@@ -74,8 +74,7 @@ class Reliability(unittest.TestCase):
         self.assertAlmostEqual(result.position, 100.0, delta=3.0)  # measured: open
 
     def test_4_cancels_of_unknown_ids_log_no_actionlib_errors(self):
-        cancel = rospy.Publisher(ACTION + "/cancel", GoalID, queue_size=10)
-        rospy.sleep(1.0)
+        cancel = connected(rospy.Publisher(ACTION + "/cancel", GoalID, queue_size=10))
         for k in range(5):
             cancel.publish(GoalID(id="nobody-%d" % k))
             rospy.sleep(0.05)
