@@ -96,7 +96,8 @@ def test_dart_meshes_grip_a_box_object_with_few_shallow_contacts():
     """On DART's mesh model (ODE's detector) a box object collides as its 12 triangles:
     ODE's box-trimesh collider gave 76-80 contacts between the two fingertips' pieces
     and the cracker box, ~2.4 ms a step and up to 11.7 mm deep; trimesh-trimesh gives
-    a few. The proximity rays still see the box (test above, the foam brick)."""
+    a few. The proximity rays still see the box (the foam brick of
+    test_a_sensor_fires_in_range_before_contact_and_not_beyond)."""
     b = backends.create("dart", model="mesh")
     b.load(scene_for("cracker_box"))
     c = GripperController(b)
