@@ -623,6 +623,10 @@ class DartBackend(Backend):
         self._sensed.update()
         raycast = self._sensed.raycast
         n = self._rays_per_sensor
+        # mesh objects' poses, once a sample: (rotation, translation, triangles, reach)
+        meshes = [(T[:3, :3], T[:3, 3], triangles, centre, radius + RAY_LENGTH)
+                  for body, triangles, centre, radius in self._ray_meshes
+                  for T in (body.getTransform().matrix(),)]
         for i in sensors:
             node, local = self._sensor_rays[i]
             # getTransform() (world by default) is ~1.5 us cheaper than getWorldTransform()
@@ -633,13 +637,11 @@ class DartBackend(Backend):
                     f = result.mRayHits[0].mFraction
                     if f < best:
                         best = f
-            for body, triangles, centre, radius in self._ray_meshes:
-                T = body.getTransform().matrix()
-                R, t = T[:3, :3], T[:3, 3]
-                local = (world - t) @ R  # the rays in the object's frame
-                if np.linalg.norm(local - centre, axis=1).min() > radius + RAY_LENGTH:
+            for R, t, triangles, centre, reach in meshes:
+                rays = (world - t) @ R  # in the object's frame
+                if np.linalg.norm(rays - centre, axis=1).min() > reach:
                     continue  # out of reach
-                f = float(first_hits(local[:n], local[n:], triangles).min())
+                f = float(first_hits(rays[:n], rays[n:], triangles).min())
                 if f < best:
                     best = f
             out[i] = distance_from_fraction(best) if best < math.inf else math.inf
