@@ -327,17 +327,6 @@ def test_divergence_raises_a_typed_error(engine):
     b.check_finite((P.JOINT_UPPER + 0.1, 0.0, P.JOINT_LOWER - 0.1, 0.0), (0.0,) * 4)  # slop
 
 
-def test_engine_position_servo_for_the_baseline(engine):
-    b, c = make(engine)
-    b.step(100)  # resting on the open stop first (DART skips its servo on a stop)
-    targets = (0.8, 0.4, 0.8, 0.4)
-    b.set_position_targets(targets, (1.0,) * 4)  # re-aimed at every step call
-    for _ in range(150):
-        b.step(10)
-    for q, t in zip(b.joint_positions(), targets):
-        assert q == pytest.approx(t, abs=0.05)
-
-
 def test_commands_hold_over_a_multi_step_call(engine):
     """step(n) is n physics steps on held commands: the same motion as n step(1) calls."""
     finals = []

@@ -76,7 +76,7 @@ def test_with_no_band_the_holding_torque_is_all_that_holds():
     b = backends.create("bullet")
     b.load(scene_for("soup_can"))
     c = GripperController(b)
-    c.gear_train = GearTrain(efficiency=1.0)
+    c.actuation.gear_train = GearTrain(efficiency=1.0)
     c.command(Goal.from_percent(0.0, 100.0))
     while not c.reports and b.time < 4.0:
         c.step()
@@ -111,9 +111,9 @@ def test_the_sensors_sampled_are_those_algorithm1_reads():
     d = c.sensor_distances
     assert math.isinf(d[0]) and math.isinf(d[2]) and math.isnan(d[1]) and math.isnan(d[3])
     c.command(Goal.from_percent(0.0, 100.0))
-    while not c.fingers[0].base_stopped and b.time < 3.0:
+    while not c.actuation.fingers[0].base_stopped and b.time < 3.0:
         c.step()
-    assert c.fingers[0].base_stopped
+    assert c.actuation.fingers[0].base_stopped
     c.step()  # the next period samples the tip's sensor, whatever the sensing rate
     assert 1 in c.sensors_read() and not math.isnan(c.sensor_distances[1])
     assert math.isnan(c.sensor_distances[0])
@@ -131,6 +131,30 @@ def test_the_coupled_baseline_samples_no_sensor():
     c.run(0.1)
     assert c.sensors_read() == ()
     assert all(math.isnan(x) for x in c.sensor_distances)
+    b.close()
+
+
+@pytest.mark.parametrize("engine", backends.ENGINES)
+def test_the_coupled_baseline_servos_each_joint_to_half_the_closure(engine):
+    """The baseline's position servo runs in the core (actuation.CoupledActuation) on the
+    engines' velocity motors: a 50 % goal in free air brings all four joints to half its
+    closure each."""
+    b = backends.create(engine)
+    b.load(scene_for("empty"))
+    c = GripperController(b, actuation="coupled")
+    c.command(Goal.from_percent(50.0, 100.0))
+    c.run(1.5)
+    half = 0.5 * C.percent_to_closure(50.0)
+    assert b.joint_positions() == pytest.approx((half,) * 4, abs=0.05)
+    assert c.targets == (half,) * 4
+    b.close()
+
+
+def test_an_unknown_actuation_is_a_clear_error():
+    b = backends.create("bullet")
+    b.load(scene_for("empty"))
+    with pytest.raises(ValueError, match="algorithm1"):
+        GripperController(b, actuation="tendon-magic")
     b.close()
 
 
@@ -166,7 +190,7 @@ def test_a_tip_closing_while_its_base_is_pushed_open_turns_faster_than_alone():
         c.step()
         qd = b.joint_velocities()
         for f, (base, tip) in enumerate(((0, 1), (2, 3))):
-            if c.fingers[f].phase == "close_tip" and qd[base] < -0.5:
+            if c.actuation.phases[f] == "close_tip" and qd[base] < -0.5:
                 fastest = max(fastest, qd[tip])
     b.close()
     assert fastest > 1.1 * alone

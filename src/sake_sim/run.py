@@ -7,7 +7,7 @@ import sys
 
 from sake_sim import backends
 from sake_sim.compare.trial import run_trial
-from sake_sim.gripper.controller import ACTUATIONS
+from sake_sim.gripper.actuation import ACTUATIONS
 from sake_sim.gripper.servo import FORMS
 from sake_sim.model.geometry import DEFAULT_MODEL, MODELS
 from sake_sim.mounts import DEFAULT_MOUNT, MOUNTS

@@ -85,7 +85,6 @@ class Backend(abc.ABC):
         self.mount_joints = build_urdf.mount_joints(self.urdf_path)
         #: The mount joints' positions after reset (place_mount).
         self.mount_home = (0.0,) * len(self.mount_joints)
-        self._position_targets = None
 
     # --- life cycle ---------------------------------------------------------
     def place_mount(self, scene):
@@ -140,7 +139,6 @@ class Backend(abc.ABC):
         """Each joint's motor drives it toward ``velocities`` (rad/s) with at most
         ``max_torques`` (N m, >= 0); 0 leaves the joint free. Solved by the engine's
         constraint solver, so it is stable on any inertia. Held until changed."""
-        self._position_targets = None
         self._command_motors(velocities, max_torques)
 
     @abc.abstractmethod
@@ -150,25 +148,6 @@ class Backend(abc.ABC):
     @abc.abstractmethod
     def set_joint_torques(self, torques):
         """Extra joint torques, N m, on top of the springs and the motors; held until changed."""
-
-    def set_position_targets(self, positions, max_torques):
-        """A position servo on the motors: at every ``step`` call each joint is driven
-        toward its target (clipped to the limits) at (target - q) / tau_s
-        (POSITION_SERVO_TIME_CONSTANT), at most the velocity limit, with at most
-        ``max_torques``. The comparison's engine-servo baseline uses it."""
-        self._position_targets = ([min(max(t, P.JOINT_LOWER), P.JOINT_UPPER) for t in positions],
-                                  [abs(f) for f in max_torques])
-        self._aim_position_servo()
-
-    def _aim_position_servo(self):
-        """Engines call this at the start of every step() call."""
-        if self._position_targets is None:
-            return
-        targets, limits = self._position_targets
-        v_max, tc = P.JOINT_VELOCITY_LIMIT, P.POSITION_SERVO_TIME_CONSTANT
-        velocities = [max(-v_max, min(v_max, (t - q) / tc))
-                      for t, q in zip(targets, self.joint_positions())]
-        self._command_motors(velocities, limits)
 
     @abc.abstractmethod
     def proximity_distances(self, sensors=ALL_SENSORS):

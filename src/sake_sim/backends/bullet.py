@@ -312,7 +312,6 @@ class BulletBackend(Backend):
         for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
             self.set_object_pose(name, xyz, quat)
         self._torques = [0.0] * 4
-        self._position_targets = None
         self._substeps = None  # step() sets the engine's substeps on its first call
         self._command_motors((0.0,) * 4, (0.0,) * 4)
         self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
@@ -341,7 +340,6 @@ class BulletBackend(Backend):
                                                numSubSteps=substeps, physicsClientId=cid)
             self._send_motors()
             self._mount_sent = None
-        self._aim_position_servo()
         q, rates, extra = self._q, self._rates, self._torques
         springs = [extra[i] + spring_torque(q[i], rates[i]) for i in range(4)]
         carried = ()

@@ -492,7 +492,6 @@ class DartBackend(Backend):
         self._world.setTime(0.0)
         self._steps = 0
         self._torques = [0.0] * 4
-        self._position_targets = None
         self._motor_limits = None
         self._limits_on = [True] * 4
         self._all_limits_on = True
@@ -510,8 +509,6 @@ class DartBackend(Backend):
         return self._steps * self.timestep  # as World.getTime(), without a call into DART
 
     def step(self, n=1):
-        if self._position_targets is not None:
-            self._aim_position_servo()
         g = self._gripper
         velocities, limits = self._motors
         commands = self._commands  # the mount's motors (or palm twist), then the fingers'

@@ -58,7 +58,7 @@ class Recorder:
     def sample(self, c, obj, stage):
         b = c.backend
         row = {"t": b.time, "stage": stage, "q": b.joint_positions(),
-               "qd": b.joint_velocities(), "phase": tuple(f.phase for f in c.fingers),
+               "qd": b.joint_velocities(), "phase": c.actuation.phases,
                "sensors": c.sensors_firing(), "mount": b.mount_positions()}
         if obj:
             row["object"], row["object_orientation"] = b.object_pose(obj)
