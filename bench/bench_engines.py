@@ -21,15 +21,20 @@ are medians over ROUNDS, and "stack cost" is the median over rounds of the
 stack's time per step over the faster engine figure of the same round (this
 shared machine's speed drifts by tens of percent within a minute). Then whole grasp episodes (the paper's sequence, through
 compare.trial.run_trial, which also reads contacts and poses for its metrics)
-give the real-time factor. Prints a Markdown table; figures go into the README.
+give the real-time factor, and the same episodes' sim time over the time spent in
+the engine's own step calls alone (timed around each call) the most any stack on
+this engine could reach here: the engine's ceiling. Prints a Markdown table;
+figures go into the README.
 
     python bench/bench_engines.py [--rounds 21] [--steps 1000] [--episodes 3] [--model mesh]
         [--mount iiwa]
 """
 import argparse
+import contextlib
 import statistics
 import time
 
+import dartpy
 import pybullet
 
 from sake_sim import backends
@@ -66,6 +71,37 @@ def engine_call(b, substeps):
         for _ in range(substeps):
             w.step(False)
     return steps
+
+
+@contextlib.contextmanager
+def engine_seconds():
+    """Times every call of the engines' own step (pybullet.stepSimulation, dartpy's
+    World.step) while it is open; yields a one-element list holding the seconds."""
+    spent = [0.0]
+    bullet_step, dart_step = pybullet.stepSimulation, dartpy.simulation.World.step
+
+    def timed(fn):
+        def call(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                spent[0] += time.perf_counter() - t
+        return call
+
+    pybullet.stepSimulation = timed(bullet_step)
+    dartpy.simulation.World.step = timed(dart_step)
+    try:
+        yield spent
+    finally:
+        pybullet.stepSimulation, dartpy.simulation.World.step = bullet_step, dart_step
+
+
+def episode(engine, seed, model, mount):
+    """One grasp episode: (its real-time factor, its sim time over the engine's own time)."""
+    with engine_seconds() as spent:
+        m = run_trial("soup_can", engine, seed=seed, model=model, mount=mount)[0]
+    return m["real_time_factor"], m["steps"] * m["timestep"] / spent[0]
 
 
 def per_step_us(fn, calls, steps_per_call):
@@ -108,17 +144,18 @@ def main():
     args = ap.parse_args()
     print("| engine | engine, 1 ms calls (us/step) | engine, 10 ms calls (us/step) | "
           "full stack (us/step) | stack cost over engine | stack, all four sensors "
-          "(us/step) | its cost | grasp episode (x real time) |")
-    print("|---|---|---|---|---|---|---|---|")
+          "(us/step) | its cost | grasp episode (x real time) | the engine's ceiling "
+          "(x real time) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for engine in backends.ENGINES:
         (e1, en, stack, ratio, stack_all, ratio_all), held = measure(
             engine, args.rounds, args.steps, args.model, args.mount)
-        rtf = statistics.median(run_trial("soup_can", engine, seed=s, model=args.model,
-                                          mount=args.mount)[0][
-            "real_time_factor"] for s in range(args.episodes))
-        print("| %s | %.1f | %.1f | %.1f | %+.0f %% | %.1f | %+.0f %% | %.1f |%s" % (
+        runs = [episode(engine, s, args.model, args.mount) for s in range(args.episodes)]
+        rtf = statistics.median(r[0] for r in runs)
+        ceiling = statistics.median(r[1] for r in runs)
+        print("| %s | %.1f | %.1f | %.1f | %+.0f %% | %.1f | %+.0f %% | %.1f | %.1f |%s" % (
             engine, e1, en, stack, 100 * (ratio - 1), stack_all, 100 * (ratio_all - 1), rtf,
-            "" if held else " (can dropped!)"))
+            ceiling, "" if held else " (can dropped!)"))
 
 
 if __name__ == "__main__":

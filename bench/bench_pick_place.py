@@ -7,6 +7,10 @@ gripper, robot_state_publisher) and, in a client process, the same PickPlace as
 time is the real-time factor; the can's distance from its target, its tilt and
 the fingers after the open are its outcome. The stack's cost over the engine's
 step on the arm is bench_engines.py's: python bench/bench_engines.py --mount iiwa.
+A second table gives the CPU each process of the ROS graph spent over the
+episode (from /proc, between the client's start and its result) and how many of
+the machine's cores were busy on average: unpaced, the node's physics thread
+keeps one core busy, and the rest of the graph shares the others.
 
     python bench/bench_pick_place.py [--runs 3]
 """
@@ -23,6 +27,41 @@ import time
 from sake_sim import backends
 
 
+PROCESSES = ("ezgripper_sim", "robot_state_publisher", "rosmaster", "rosout", "roslaunch")
+
+
+def cpu_seconds(pids):
+    """CPU time (user + system, s) of each pid, by /proc/<pid>/stat."""
+    tick = os.sysconf("SC_CLK_TCK")
+    out = {}
+    for pid in pids:
+        try:
+            with open("/proc/%d/stat" % pid) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:  # ended
+            continue
+        out[pid] = (int(fields[11]) + int(fields[12])) / tick
+    return out
+
+
+def graph(launch_pid, client_pid):
+    """The launch's processes and the client: pid -> one of PROCESSES or "client"."""
+    names = {launch_pid: "roslaunch", client_pid: "client"}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open("/proc/%s/stat" % entry) as f:
+                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+            with open("/proc/%s/cmdline" % entry, "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if ppid == launch_pid:
+            names[int(entry)] = next((p for p in PROCESSES if p in cmd), cmd[:30])
+    return names
+
+
 def run(engine):
     import socket
     with socket.socket() as s:
@@ -35,10 +74,23 @@ def run(engine):
                              "run_pick_place:=false"], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run([sys.executable, __file__, "--client"], env=env,
-                             stdout=subprocess.PIPE, text=True, timeout=300)
-        line = [l for l in out.stdout.splitlines() if l.startswith("RESULT ")][-1]
-        return ast.literal_eval(line[len("RESULT "):])
+        client = subprocess.Popen([sys.executable, __file__, "--client"], env=env,
+                                  stdout=subprocess.PIPE, text=True)
+        result, before, wall = None, {}, time.monotonic()
+        for line in client.stdout:  # START when the episode starts, RESULT at its end
+            if line.startswith("START"):
+                names = graph(proc.pid, client.pid)
+                before, wall = cpu_seconds(names), time.monotonic()
+            elif line.startswith("RESULT "):
+                after, wall = cpu_seconds(names), time.monotonic() - wall
+                result = ast.literal_eval(line[len("RESULT "):])
+        client.wait(timeout=300)
+        cpu = {}
+        for pid, t in after.items():
+            if pid in before:
+                cpu[names[pid]] = cpu.get(names[pid], 0.0) + t - before[pid]
+        result["cpu"], result["cpu_wall"] = cpu, wall
+        return result
     finally:
         proc.terminate()
         proc.wait(timeout=30)
@@ -63,6 +115,7 @@ def client():
     rospy.init_node("bench_pick_place", disable_signals=True)
     topic = "/ezgripper/main/objects/soup_can"
     pp = PickPlace("/ezgripper/main", "soup_can")
+    print("START", flush=True)
     t0, w0 = rospy.get_time(), time.monotonic()
     target = pp.run((0.0, 0.3, 0.0))
     sim, wall = rospy.get_time() - t0, time.monotonic() - w0
@@ -74,7 +127,7 @@ def client():
     fingers = max(p for n, p in zip(js.name, js.position) if "knuckle" in n)
     print("RESULT", dict(sim=sim, wall=wall, rtf=sim / wall, tilt=tilt, fingers=fingers,
                          miss=math.hypot(end.position.x - target[0],
-                                         end.position.y - target[1])))
+                                         end.position.y - target[1])), flush=True)
 
 
 def main():
@@ -87,13 +140,24 @@ def main():
     print("| engine | episode, sim (s) | wall (s) | unpaced (x real time) | can from target (mm) "
           "| tilt (deg) | fingers after the open (rad, largest) |")
     print("|---|---|---|---|---|---|---|")
+    cpu = {}
     for engine in backends.ENGINES:
         rs = [run(engine) for _ in range(args.runs)]
-        med = {k: statistics.median(r[k] for r in rs) for k in rs[0]}
+        med = {k: statistics.median(r[k] for r in rs) for k in rs[0] if k != "cpu"}
         print("| %s | %.1f | %.2f | %.1f (%s) | %.1f | %.2f | %.3f |" % (
             engine, med["sim"], med["wall"], med["rtf"],
             ", ".join("%.1f" % r["rtf"] for r in rs), 1000 * med["miss"], med["tilt"],
             med["fingers"]))
+        cpu[engine] = rs
+    names = PROCESSES + ("client",)
+    print()
+    print("| engine | %s | all | cores busy |" % " | ".join(names))
+    print("|---|%s---|---|" % ("---|" * len(names)))
+    for engine, rs in cpu.items():  # medians over the runs, CPU s per s of sim time
+        per = {n: statistics.median(r["cpu"].get(n, 0.0) / r["sim"] for r in rs) for n in names}
+        busy = statistics.median(sum(r["cpu"].values()) / r["cpu_wall"] for r in rs)
+        print("| %s | %s | %.3f | %.2f |" % (engine, " | ".join("%.3f" % per[n] for n in names),
+                                            sum(per.values()), busy))
 
 
 if __name__ == "__main__":
