@@ -1,5 +1,5 @@
 """Issue 13 on the simulation core (real engines): overlapping calibrations, divergence
-recovery, the lift's floor and stall."""
+recovery, reset_world, the lift's floor and stall."""
 import math
 import threading
 
@@ -7,7 +7,7 @@ import pytest
 
 from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import params as P
-from sake_sim.gripper.driver import Goal, Outcome
+from sake_sim.gripper.driver import Goal, Mode, Outcome
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
 
@@ -55,6 +55,38 @@ def test_a_divergence_aborts_the_goal_resets_the_world_and_keeps_stepping(sim, m
     assert max(b.joint_positions()) < 0.01  # the scene's initial state: open, can standing
     assert b.object_pose("soup_can")[0][2] == pytest.approx(0.5 * 0.101, abs=1e-3)
     t2 = g.start(Goal.from_percent(0.0, 100.0))  # and it keeps serving
+    for _ in range(int(6.0 / sim.period)):
+        if t2.done.is_set():
+            break
+        sim.step()
+    assert t2.done.is_set() and t2.report.outcome == Outcome.SUCCEEDED
+
+
+def test_reset_world_puts_the_scene_back_and_ends_the_goal_in_flight(sim):
+    """Gazebo's reset_world: the can lifted in a grasp goes back to where the scene put
+    it, the lift home, the fingers open (the servo released); the goal that was running
+    ends ABORTED saying why, the clock runs on, and the next goal is served."""
+    g = sim.grippers["main"]
+    b = g.backend
+    start = b.object_pose("soup_can")[0]
+    g.start(Goal.from_percent(0.0, 100.0))
+    sim.run(1.5)
+    with g.lock:
+        g.controller.lift_to(0.1)
+    sim.run(1.5)
+    assert b.object_pose("soup_can")[0][2] > start[2] + 0.08  # held up
+    ticket = g.start(Goal.from_percent(0.0, 100.0))  # in flight when the world resets
+    t_before = sim.time
+    g.reset_world()
+    assert ticket.done.is_set() and ticket.report.outcome == Outcome.ABORTED
+    assert "reset_world" in ticket.report.text and g.reset_reason == ticket.report.text
+    assert not g.faults  # a reset is not a divergence
+    assert sim.time >= t_before
+    assert g.driver.setpoint.mode == Mode.RELEASED
+    assert b.object_pose("soup_can")[0] == pytest.approx(start, abs=1e-6)
+    assert b.mount_positions() == pytest.approx(b.mount_home, abs=1e-9)
+    assert max(b.joint_positions()) < 0.01
+    t2 = g.start(Goal.from_percent(0.0, 100.0))
     for _ in range(int(6.0 / sim.period)):
         if t2.done.is_set():
             break

@@ -47,6 +47,9 @@ class SimGripper:
         self._calibration = None
         #: Divergences recovered from, oldest first: (sim time, cause), for diagnostics.
         self.faults = []
+        #: Why the world was last put back to the scene's initial state (a divergence's
+        #: recovery or reset_world), or None: what ends the arm's goal that was running.
+        self.reset_reason = None
 
     @property
     def driver(self):
@@ -101,17 +104,30 @@ class SimGripper:
                 self._calibration.set()
                 self._calibration = None
 
+    def reset_world(self):
+        """Puts the world back to the scene's initial state, as Gazebo's reset_world does
+        (objects where the scene put them, the mount home, the fingers open), the clock
+        running on (ROS time never goes back). The servo comes back released (the springs
+        hold the fingers open), as after a power cycle; a goal in flight ends ABORTED
+        saying so, and a calibration's callers return."""
+        with self.lock:
+            self._restart("the world was reset to the scene's initial state (reset_world)")
+
     def _recover(self, error):
-        """After a divergence: the goal in flight ends ABORTED with the cause, the world
-        goes back to the scene's initial state (its clock runs on) and a fresh controller
-        takes over, released, as after a power cycle of the servo. The cause is kept in
-        ``faults`` for the node's diagnostics."""
+        """After a divergence: as reset_world, with the cause in the aborted goal's text and
+        in ``faults`` for the node's diagnostics."""
         text = "simulation diverged (%s); the world was reset to the scene's initial state" % (
             error,)
+        self._restart(text)
+        self.faults.append((self.backend.time, text))
+        del self.faults[:-10]  # the latest few are enough for diagnostics
+
+    def _restart(self, text):
         old = self.controller.driver
         self.backend.restart()
         self.controller = GripperController(
             self.backend, Driver(old.rules, old.calibration_duration), servo_form=self._servo_form)
+        self.reset_reason = text
         if self._ticket is not None:
             self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0, False, False,
                                        text))
@@ -119,8 +135,6 @@ class SimGripper:
         if self._calibration is not None:
             self._calibration.set()
             self._calibration = None
-        self.faults.append((self.backend.time, text))
-        del self.faults[:-10]  # the latest few are enough for diagnostics
 
     def abort_all(self):
         """Ends every waiting goal (at shutdown) so no client is left hanging."""

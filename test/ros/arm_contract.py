@@ -10,6 +10,7 @@ from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryGoal,
                               FollowJointTrajectoryResult, GripperCommand, GripperCommandGoal,
                               JointTolerance, JointTrajectoryControllerState)
+from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -28,7 +29,8 @@ class ArmContract(unittest.TestCase):
         cls.arm = actionlib.SimpleActionClient(ACTION, FollowJointTrajectoryAction)
         assert cls.arm.wait_for_server(rospy.Duration(60))
         cls.joints = JointWatcher()
-        cls.joints.wait()
+        msg = cls.joints.wait()
+        cls.home = [msg.position[msg.name.index(j)] for j in JOINTS]  # the scene's start
 
     def arm_q(self, settle=0.5):
         """The arm's joints after ``settle`` s of sim time (the node runs unpaced: a
@@ -169,6 +171,21 @@ class ArmContract(unittest.TestCase):
         gripper.send_goal(GripperCommandGoal(command=GripperCommand(0.0, 100.0)))
         self.assertTrue(gripper.wait_for_result(rospy.Duration(20)))
         self.assertEqual(gripper.get_state(), GoalStatus.SUCCEEDED)
+
+    def test_9_reset_world_aborts_the_trajectory_and_takes_the_arm_home(self):
+        q0 = self.arm_q()
+        self.arm.send_goal(self.goal([(4.0, self.moved(q0, 0, 0.4))]))
+        rospy.sleep(1.0)
+        wait_until_active(self.arm)
+        rospy.wait_for_service("/ezgripper/reset_world", timeout=30)
+        rospy.ServiceProxy("/ezgripper/reset_world", Empty)()
+        self.assertTrue(self.arm.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.arm.get_state(), GoalStatus.ABORTED)
+        self.assertIn("reset_world", self.arm.get_result().error_string)
+        for a, b in zip(self.arm_q(), self.home):
+            self.assertLess(abs(a - b), 1e-3)
+        state, _, _ = self.run_goal(self.goal([(1.0, self.moved(self.home, 5, 0.2))]))
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Grasp the soup can over ROS: close in torque mode, lift, hold, open."""
+"""Grasp the soup can over ROS: close in torque mode, lift, hold, open; then the node's
+reset_world puts the scene back."""
 import unittest
 
 import rospy
@@ -8,11 +9,13 @@ from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import GripperCommand, GripperCommandGoal
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
+from std_srvs.srv import Empty
 
-from rostest_helpers import ACTION, JointWatcher, action_client, connected, wait_for_joint
+from rostest_helpers import (ACTION, JointWatcher, action_client, connected, wait_for_joint,
+                             wait_until_active)
 
 LIFT_JOINT = "left_ezgripper_lift"
-
+RESET = "/ezgripper/reset_world"  # the node's ~reset_world (sim.launch names it ezgripper)
 
 
 class GraspSequence(unittest.TestCase):
@@ -24,6 +27,9 @@ class GraspSequence(unittest.TestCase):
         rospy.Subscriber(ACTION + "/objects/soup_can", PoseStamped, cls._on_pose, queue_size=5)
         cls.joints = JointWatcher()
         cls.joints.wait()
+        while cls.pose is None and not rospy.is_shutdown():
+            rospy.sleep(0.05)
+        cls.start = cls.pose  # where the scene put the can
         cls.lift = connected(rospy.Publisher(ACTION + "/lift", Float64, queue_size=1,
                                              latch=True))
 
@@ -60,6 +66,33 @@ class GraspSequence(unittest.TestCase):
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         rospy.sleep(1.0)
         self.assertLess(self.pose.z - z0, 0.02)  # released: back on the floor
+
+    def test_reset_world_puts_the_scene_back(self):
+        """After the grasp test: the palm 5 cm up, a slow close in flight; reset_world ends
+        that goal ABORTED (saying why), takes the lift home, opens the fingers and puts
+        the can back where the scene put it, the clock running on; the node serves on."""
+        self.lift.publish(Float64(0.05))
+        wait_for_joint(self.joints, LIFT_JOINT, lambda z: abs(z - 0.05) < 0.002)
+        self.client.send_goal(GripperCommandGoal(command=GripperCommand(0.0, 10.0)))
+        wait_until_active(self.client)
+        t0 = rospy.get_time()
+        rospy.wait_for_service(RESET, timeout=30)
+        rospy.ServiceProxy(RESET, Empty)()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn("reset_world", self.client.get_goal_status_text())
+        wait_for_joint(self.joints, LIFT_JOINT, lambda z: abs(z) < 0.001)
+        self.assertGreaterEqual(rospy.get_time(), t0)  # ROS time never went back
+        end = rospy.Time.now() + rospy.Duration(5)  # the springs open the released fingers
+        while max(self.joints.fingers()) >= 0.05 and rospy.Time.now() < end:
+            rospy.sleep(0.05)
+        self.assertLess(max(self.joints.fingers()), 0.05)
+        rospy.sleep(0.2)
+        for a, b in ((self.pose.x, self.start.x), (self.pose.y, self.start.y),
+                     (self.pose.z, self.start.z)):
+            self.assertAlmostEqual(a, b, delta=0.002)
+        state, _ = self.send(100.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
 
 
 if __name__ == "__main__":

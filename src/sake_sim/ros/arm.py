@@ -119,9 +119,8 @@ class ArmEndpoint:
                 return
             handle, execution = self._active
             b = g.backend
-            if self._mount is not self._following:  # a divergence reset the world
-                outcome = (JT.INVALID_GOAL, (g.faults[-1][1] if g.faults else
-                                             "the simulation was reset"))
+            if self._mount is not self._following:  # a divergence or reset_world reset it
+                outcome = (JT.INVALID_GOAL, g.reset_reason or "the simulation was reset")
             elif self._mount.overload is not None:  # stopped: its torques cannot hold
                 outcome = (JT.PATH_TOLERANCE_VIOLATED, "the arm stopped: %s"
                            % self._mount.overload)

@@ -7,7 +7,8 @@ Per gripper ``<name>`` of ``~grippers`` (default ``{main: [1]}``):
 * ``/diagnostics`` at 1 Hz in the driver's format,
 
 plus what ROS users expect of a simulator: ``/clock`` (sim time),
-``joint_states`` at 100 Hz, ``robot_description``, the four proximity
+``joint_states`` at 100 Hz, ``robot_description``, the service ``~reset_world``
+(std_srvs/Empty, as Gazebo's: the scene's initial state, the clock running on), the four proximity
 sensors as sensor_msgs/Range on ``<base>/proximity/<frame>`` (all four are
 sampled while any of them has a subscriber, else only those Algorithm 1 reads),
 ``<base>/lift`` (std_msgs/Float64, m) and ``<base>/palm`` (geometry_msgs/Point,
@@ -336,12 +337,23 @@ class SimNode:
         else:
             self.joints = publishing.publisher("joint_states", JointState)
         self.several = len(self.endpoints) > 1
+        self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
         rospy.loginfo("sake_sim: %d gripper(s) %s (%s model, %s mount) on %s over %s, "
                       "interface %s", len(grippers), list(grippers), model, mount, engine, obj,
                       self.interface)
+
+    def on_reset_world(self, _req):
+        """Every gripper's world back to the scene's initial state (SimGripper.reset_world):
+        between a learner's episodes, as Gazebo's /gazebo/reset_world. Goals in flight
+        end ABORTED (the arm's too, at the next period), and the clock runs on."""
+        for g in self.sim.grippers.values():
+            g.reset_world()
+        rospy.loginfo("sake_sim: world reset to the scene's initial state at %.2f s",
+                      self.sim.time)
+        return EmptyResponse()
 
     def _gripper_params(self):
         """Gripper names -> servo ids, action names, namespaces, per interface."""
