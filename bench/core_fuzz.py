@@ -8,7 +8,7 @@ soak: goals, cancels, lifts and calibrations in a loop for N wall-clock minutes;
 prints the resident memory growth, the control-step rate (the node publishes
 joint_states every control step on interface A, every second one on B) and the
 goal outcomes. fuzz: random and malformed goals (NaN, infinities, huge, negative),
-preemption bursts and cancels; every goal must end, nothing may be NaN, and every
+preemption bursts, cancels and world resets (reset_world); every goal must end, nothing may be NaN, and every
 sequence ends with an open that must open (objects taken away and the lift up).
 """
 import argparse
@@ -75,18 +75,26 @@ def action(sim, g, rng, interface, outcomes, odd):
     if a < 0.7:
         g.cancel()
         return 0
-    if a < 0.85:
+    if a < 0.8:
         with g.lock:
             g.controller.lift_to(rng.choice([0.0, 0.5, -0.1, -0.5, rng.uniform(-0.5, 0.5)]))
         n = int(rng.choice([0.5, 3.0]) / sim.period)
         for _ in range(n):
             sim.step()
         return n
+    if a < 0.95:
+        g.reset_world()  # whatever is in flight: a goal left running, a calibration
+        outcomes["world resets"] += 1
+        return 0
     g.calibrate()
     n = int(rng.choice([0.3, 2.5]) / sim.period)
     for _ in range(n):
         sim.step()
     return n
+
+
+def goals_ended(outcomes):
+    return sum(n for k, n in outcomes.items() if k != "world resets")
 
 
 def must_open(sim, g, interface):
@@ -133,9 +141,9 @@ def main():
         if a.mode == "fuzz" and n_goals >= a.goals:
             break
         for _ in range(a.sequence):
-            before = sum(outcomes.values())
+            before = goals_ended(outcomes)
             steps += action(sim, g, rng, a.interface, outcomes, odd=(a.mode == "fuzz"))
-            n_goals += sum(outcomes.values()) - before
+            n_goals += goals_ended(outcomes) - before
             if not all(math.isfinite(x) for x in g.backend.joint_positions()):
                 nan_states += 1
         ended, opened = must_open(sim, g, a.interface)
@@ -149,6 +157,8 @@ def main():
     print("  outcomes:", dict(outcomes))
     print("  final opens:", dict(reopen), " divergences recovered:", len(g.faults),
           " NaN joint states:", nan_states)
+    for t, text in g.faults:  # the latest ten (SimGripper keeps those)
+        print("    at %.1f s: %s" % (t, text))
     print("  max RSS: %.1f MB at start, %.1f MB at end (+%.2f %%)"
           % (mem0, rss_mb(), 100.0 * (rss_mb() - mem0) / mem0))
     sim.close()

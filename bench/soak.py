@@ -9,7 +9,8 @@ soak: goals (hard close, open, position, release), lifts up and down onto the ob
 calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
 huge, negative and random positions and efforts, raw goals with empty ids and
 wall-clock stamps, preemption bursts, cancels of unknown ids, overlapping
-calibrations; every few goals an open that must open. Both print the node's
+calibrations, reset_world with a goal in flight; every few goals an open that must
+open (the soak also resets the world every 7 cycles). Both print the node's
 resident memory growth (VmRSS after a warm-up and at the end), the joint_states
 rate (per wall and per sim second), goal outcomes, hung goals (no result within
 30 s wall) and NaN joint states.
@@ -109,6 +110,7 @@ def run(a):
     cancel = rospy.Publisher(action + "/cancel", GoalID, queue_size=10)
     lift = rospy.Publisher(action + "/lift", Float64, queue_size=1)
     calibrate = rospy.ServiceProxy(action + "/calibrate", Empty)
+    reset_world = rospy.ServiceProxy(node_name + "/reset_world", Empty)
     js = {"n": 0, "nan": 0, "first": None, "last": None, "q": None}
 
     def on_js(msg):
@@ -185,6 +187,8 @@ def run(a):
             cycles += 1
             if cycles % 10 == 0:
                 calibrate()
+            if cycles % 7 == 0:
+                reset_world()
             if cycles % 5 == 0:
                 send(0.0, 100.0, wait=False)
                 client.cancel_goal()
@@ -219,6 +223,14 @@ def run(a):
         elif r < 0.95:
             lift.publish(Float64(rng.choice([0.1, 0.0, -0.1, -0.5, 0.5, rng.uniform(-0.5, 0.5)])))
             time.sleep(0.2)
+        elif r < 0.97:  # the world reset under a goal in flight: the goal must still end
+            send(pick(), pick(), wait=False)
+            goals += 1
+            reset_world()
+            if client.wait_for_result(rospy.Duration(HUNG)):
+                outcomes[STATE.get(client.get_state())] += 1
+            else:
+                hung += 1
         else:  # two overlapping calibrations
             done = []
             ts = [threading.Thread(target=lambda: done.append(calibrate())) for _ in range(2)]
