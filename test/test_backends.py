@@ -327,6 +327,28 @@ def test_divergence_raises_a_typed_error(engine):
     b.check_finite((P.JOINT_UPPER + 0.1, 0.0, P.JOINT_LOWER - 0.1, 0.0), (0.0,) * 4)  # slop
 
 
+def test_a_stop_holds_a_joint_pushed_into_it_while_its_motor_drives_it_off(engine):
+    """A tip on its closed stop whose motor drives it open, weakly, while a stronger torque
+    pushes it closed: the stop holds it. (DART skips a joint's servo on its limit, so the
+    backend lifts the stop while the motor drives the joint off it; a fuzzed DART run
+    then let pushes carry tips 0.5 rad through their stops, 20 times in 600 goals.)"""
+    b, _ = make(engine)
+    b.set_joint_motors((0.0, 3.0, 0.0, 3.0), (0.01, 2.0, 0.01, 2.0))
+    for _ in range(100):
+        b.step(10)
+    q = b.joint_positions()
+    assert q[1] == pytest.approx(P.JOINT_UPPER, abs=0.02) and q[3] == pytest.approx(
+        P.JOINT_UPPER, abs=0.02)
+    b.set_joint_motors((0.0, -1.0, 0.0, -1.0), (0.01, 0.05, 0.01, 0.05))
+    b.set_joint_torques((0.0, 0.5, 0.0, 0.5))
+    deepest = 0.0
+    for _ in range(100):
+        b.step(10)
+        q = b.joint_positions()
+        deepest = max(deepest, q[1] - P.JOINT_UPPER, q[3] - P.JOINT_UPPER)
+    assert deepest < 0.05
+
+
 def test_commands_hold_over_a_multi_step_call(engine):
     """step(n) is n physics steps on held commands: the same motion as n step(1) calls."""
     finals = []

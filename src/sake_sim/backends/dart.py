@@ -13,8 +13,10 @@ contact is its component along the normal). The
 finger joints' velocity motors are DART's SERVO actuator; ``World.step(False)``
 keeps commands and external forces between steps. DART's joint constraint
 skips the servo while a joint sits on (or a hair past) a limit, so a motor
-driving a joint off its stop would never move it: that stop is lifted while
-the joint's motor drives it off (faster than a creep), until it is well inside. The velocity limits are lifted for the same
+driving a joint off its stop would never move it: that stop is moved out by
+_STOP_EASE while the joint's motor drives it off (faster than a creep), until it
+is well inside (moved, not lifted: a lifted stop let pushes carry tips 0.5 rad
+through it, 20 times in a 600-goal fuzz). The velocity limits are lifted for the same
 reason (see load). Under ODE's detector with the mesh model, box objects collide as
 12-triangle meshes (ODE's box-trimesh contacts were many and deep) and the rays see
 a plain box in their place (Bullet's ray cast, DART's only one, misses a MeshShape:
@@ -63,6 +65,10 @@ _LEAVING_SPEED = 0.05
 #: ... inside by this much, rad: DART still skipped the servo a hair inside a stop
 #: (a tip driven off it at 0.5 rad/s one step at a time never left). CHOSEN.
 _INSIDE = 0.01
+#: How far a stop moves out while a motor drives its joint off it, rad: enough that the
+#: joint on the real stop is well inside the moved one (_INSIDE), so DART runs its servo;
+#: the most a push can then carry the joint through the real stop. CHOSEN: 3 _INSIDE.
+_STOP_EASE = 0.03
 
 
 def _box_mesh(size):
@@ -497,6 +503,8 @@ class DartBackend(Backend):
         self._all_limits_on = True
         for j in self._finger_joints:
             j.setLimitEnforcement(True)
+            j.setPositionLowerLimit(0, P.JOINT_LOWER)
+            j.setPositionUpperLimit(0, P.JOINT_UPPER)
         self._command_motors((0.0,) * 4, (0.0,) * 4)
         self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
         self._read_state()
@@ -562,8 +570,8 @@ class DartBackend(Backend):
         return out / (n * self.timestep)
 
     def _update_stops(self, velocities):
-        """Lifts the stop of a joint whose motor drives it off that stop (DART would skip
-        the servo there) and restores it once the joint is well inside."""
+        """Moves out the stops of a joint whose motor drives it off one (DART would skip
+        the servo there) and puts them back once the joint is well inside."""
         lo, hi = P.JOINT_LOWER, P.JOINT_UPPER
         for k, (j, q, v) in enumerate(zip(self._finger_joints, self._q, velocities)):
             leaving = ((q <= lo + _INSIDE and v > _LEAVING_SPEED)
@@ -573,8 +581,10 @@ class DartBackend(Backend):
             else:
                 change = not leaving  # inside again, or no longer driven off the stop
             if change:
-                self._limits_on[k] = not self._limits_on[k]
-                j.setLimitEnforcement(self._limits_on[k])
+                self._limits_on[k] = on = not self._limits_on[k]
+                ease = 0.0 if on else _STOP_EASE
+                j.setPositionLowerLimit(0, lo - ease)
+                j.setPositionUpperLimit(0, hi + ease)
         self._all_limits_on = all(self._limits_on)
 
     def _read_state(self):
