@@ -102,6 +102,22 @@ def test_a_lift_into_the_floor_stops_at_the_floor(sim):
     assert g.controller.lift_to(-0.1) == -0.1  # inside: unchanged
 
 
+def test_an_open_gripper_lowered_onto_the_object_stops_with_its_palm_on_it(sim):
+    """The fingers open (released), the palm goes down onto the can's top: the lift stops
+    there, the can stays on the floor and nothing diverges. (DART's lift is prescribed:
+    it pressed the palm 2 mm into the can with ~1 MN, never the 3 mm of the penetration
+    check, until the squeezed can flung a finger at 180 rad/s: a fuzzed divergence.)"""
+    g = sim.grippers["main"]
+    c, b = g.controller, g.backend
+    g.start(Goal.from_percent(100.0, 0.0))  # released: the springs hold the fingers open
+    sim.run(0.5)
+    c.lift_to(-0.1)
+    sim.run(2.0)
+    assert not g.faults
+    assert c.lift_stalled is not None and c.lift_stalled > -0.02  # on the can's top
+    assert b.object_pose("soup_can")[0][2] > 0.5 * 0.101 - 0.002  # not pushed into the floor
+
+
 def test_a_lift_down_onto_the_object_stops_on_it(sim):
     """Close in the air, go down onto the can: the lift stops on it instead of pushing
     the fingers through their stops (Bullet) or the can through the floor (DART)."""

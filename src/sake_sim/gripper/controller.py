@@ -157,11 +157,18 @@ class GripperController:
 
     def _pressing(self):
         """A gripper link pressed into an object or the floor deeper than
-        LIFT_STALL_PENETRATION (the mount's stall check: DART's lift is prescribed
-        motion, it never lags, whatever it pushes into)."""
+        LIFT_STALL_PENETRATION, or the gripper pressed on them harder than the lift can
+        push (LIFT_FORCE, the sum of the contacts' normal forces): the mount's stall
+        check. DART's lift is prescribed motion, it never lags, whatever it pushes into:
+        an open palm pressed onto a can's top sank only 2 mm into it, with ~1 MN, until
+        the squeezed can flung a finger (a fuzzed divergence)."""
         b = self.backend
-        return any(c.penetration > P.LIFT_STALL_PENETRATION
-                   for c in b.contacts() + b.floor_contacts())
+        force = 0.0
+        for c in b.contacts() + b.floor_contacts():
+            if c.penetration > P.LIFT_STALL_PENETRATION:
+                return True
+            force += c.normal_force or 0.0
+        return force > P.LIFT_FORCE
 
     def lowest_lift(self):
         """The lowest palm height (z offset), m: the lift's travel, and the palm's face no
