@@ -68,6 +68,9 @@ _INSIDE = 0.01
 #: How far a stop moves out while a motor drives its joint off it, rad: enough that the
 #: joint on the real stop is well inside the moved one (_INSIDE), so DART runs its servo;
 #: the most a push can then carry the joint through the real stop. CHOSEN: 3 _INSIDE.
+#: A joint pushed more than half of it through gets the real stop back (DART's limit
+#: then pushes it inside): on the moved stop DART would skip its servo again (a fuzzed
+#: tip sat there, its motor ignored, until DART's state blew up).
 _STOP_EASE = 0.03
 
 
@@ -576,10 +579,11 @@ class DartBackend(Backend):
         for k, (j, q, v) in enumerate(zip(self._finger_joints, self._q, velocities)):
             leaving = ((q <= lo + _INSIDE and v > _LEAVING_SPEED)
                        or (q >= hi - _INSIDE and v < -_LEAVING_SPEED))
+            through = q < lo - 0.5 * _STOP_EASE or q > hi + 0.5 * _STOP_EASE
             if self._limits_on[k]:
-                change = leaving and (q <= lo + _ON_STOP or q >= hi - _ON_STOP)
-            else:
-                change = not leaving  # inside again, or no longer driven off the stop
+                change = leaving and (q <= lo + _ON_STOP or q >= hi - _ON_STOP) and not through
+            else:  # inside again, no longer driven off the stop, or pushed through it
+                change = not leaving or through
             if change:
                 self._limits_on[k] = on = not self._limits_on[k]
                 ease = 0.0 if on else _STOP_EASE
