@@ -502,7 +502,7 @@ class DartBackend(Backend):
         self._steps = 0
         self._torques = [0.0] * 4
         self._motor_limits = None
-        self._limits_on = [True] * 4
+        self._limits_on = [True] * 4  # per finger joint: its stops where they are (else eased)
         self._all_limits_on = True
         for j in self._finger_joints:
             j.setLimitEnforcement(True)
