@@ -85,6 +85,9 @@ def run(engine):
                 after, wall = cpu_seconds(names), time.monotonic() - wall
                 result = ast.literal_eval(line[len("RESULT "):])
         client.wait(timeout=300)
+        if result is None:
+            raise RuntimeError("the pick-and-place client ended without a result (rc %s)"
+                               % client.returncode)
         cpu = {}
         for pid, t in after.items():
             if pid in before:
