@@ -43,11 +43,16 @@ def _geometry_points(geom, base_dir, path):
         r = float(sph.get("radius"))
         return np.array([[sx, sy, sz] for sx in (-r, r) for sy in (-r, r) for sz in (-r, r)])
     if mesh is not None:
-        import trimesh
-        scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
-        loaded = trimesh.load(_mesh_file(mesh, base_dir, path), force="mesh")
+        loaded, scale = _load_mesh(mesh, base_dir, path)
         return np.asarray(loaded.vertices) * scale
     raise ValueError("%s: a collision without box, cylinder, sphere or mesh" % path)
+
+
+def _load_mesh(mesh, base_dir, path):
+    """A collision's <mesh> loaded (trimesh) and its scale, per axis."""
+    import trimesh
+    scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
+    return trimesh.load(_mesh_file(mesh, base_dir, path), force="mesh"), scale
 
 
 def _mesh_file(mesh, base_dir, path):
@@ -115,14 +120,12 @@ def mesh_triangles(path):
     """The triangles of a URDF object's mesh collisions in its root link's frame, an
     (n, 3, 3) array, m (n = 0 without meshes): what a ray cast that misses meshes
     (DART's) tests the proximity rays against. Links as urdf_extent."""
-    import trimesh
     out = []
     for geom, M, base_dir in _collisions(path):
         mesh = geom.find("mesh")
         if mesh is None:
             continue
-        file = _mesh_file(mesh, base_dir, path)
-        scale = np.array([float(v) for v in mesh.get("scale", "1 1 1").split()])
-        tri = np.asarray(trimesh.load(file, force="mesh").triangles) * scale
+        loaded, scale = _load_mesh(mesh, base_dir, path)
+        tri = np.asarray(loaded.triangles) * scale
         out.append(tri @ M[:3, :3].T + M[:3, 3])
     return np.concatenate(out) if out else np.zeros((0, 3, 3))
