@@ -349,6 +349,29 @@ def test_a_stop_holds_a_joint_pushed_into_it_while_its_motor_drives_it_off(engin
     assert deepest < 0.05
 
 
+@pytest.mark.parametrize("speed", (1.0, 3.0))
+def test_fingertips_pressed_together_past_the_vertical_stay_level(engine, speed, request):
+    """Both bases close at ``speed`` until the straight fingertips meet (about 1.74 rad,
+    past the vertical), then press each other at equal torque: the friction between the
+    fingertips holds them level, as on DART (from mu 0.3 up; with mu 0 one finger pushes
+    the other open to its stop). Bullet's friction cone gave the sliding direction no
+    friction there (the joints' axis, along which neither finger moves, took the whole
+    cone: bullet.py, _CONE_FRICTION); from 3 rad/s the fingers now stay level, but slower
+    approaches still slide apart on Bullet (its exact solver with the two fingers' links
+    in one multibody), a known limit this test records."""
+    if engine == "bullet" and speed < 2.0:
+        request.applymarker(pytest.mark.xfail(
+            strict=True, reason="Bullet: fingertips met slowly slide apart (README, issue 12)"))
+    b, _ = make(engine)
+    for _ in range(300):
+        b.set_joint_motors((speed, 0.0, speed, 0.0), (2.0, 0.5, 2.0, 0.5))
+        b.step(10)
+    q = b.joint_positions()
+    b.close()
+    assert min(q[0], q[2]) > 1.6  # they met past the vertical (pi / 2)
+    assert abs(q[0] - q[2]) < 0.02
+
+
 def test_commands_hold_over_a_multi_step_call(engine):
     """step(n) is n physics steps on held commands: the same motion as n step(1) calls."""
     finals = []

@@ -158,40 +158,59 @@ def test_an_unknown_actuation_is_a_clear_error():
     b.close()
 
 
-def test_a_held_joint_pushed_open_gives_its_wire_to_the_joint_the_tendon_moves():
+def test_a_held_joint_pushed_open_gives_its_wire_to_the_joints_the_tendon_moves():
     """One wire: while finger 1's tip closes alone (its base held) and the base is pushed
     open at 2 rad/s, the base pays out w_b * 2 rad/s of closure, which the tip takes up
-    over its weight; finger 2 presses (both joints moving): nothing is redistributed."""
+    over its weight; finger 2 presses (both joints moving): it neither gives nor takes."""
     tip_only = (0.0, 1.0 / tendon.TIP_WEIGHT)
     press = (0.5, 0.5)
     extra = tendon.given_back(tip_only + press, (-2.0, 5.0, -2.0, 5.0))
     assert extra[1] == pytest.approx(2.0 * tendon.BASE_WEIGHT / tendon.TIP_WEIGHT)
     assert extra[0] == extra[2] == extra[3] == 0.0
-    # A held joint that closes takes no wire (its own hold closes it), and a base alone
-    # closing over a tip pushed open takes the tip's.
+    # A held joint that closes takes no wire (its own hold closes it), and the bases alone
+    # closing share the wire of a tip pushed open: half of it each.
     assert tendon.given_back(tip_only * 2, (2.0, 5.0, 0.0, 5.0)) == [0.0] * 4
     base_only = (1.0 / tendon.BASE_WEIGHT, 0.0)
     extra = tendon.given_back(base_only * 2, (4.0, -1.0, 4.0, 0.0))
-    assert extra == pytest.approx([tendon.TIP_WEIGHT / tendon.BASE_WEIGHT, 0.0, 0.0, 0.0])
+    half = 0.5 * tendon.TIP_WEIGHT / tendon.BASE_WEIGHT
+    assert extra == pytest.approx([half, 0.0, half, 0.0])
+
+
+def test_the_wire_both_bases_give_back_goes_to_both_tips_alike():
+    """The tension is one: bases pushed open at different speeds (a free close's
+    fingertips pressing askew) speed both tips alike, so the finger pushed open faster
+    does not also curl faster (a loop that fed on itself: on Bullet one tip rode over
+    the other's)."""
+    tip_only = (0.0, 1.0 / tendon.TIP_WEIGHT)
+    extra = tendon.given_back(tip_only * 2, (-3.0, 6.0, -1.0, 6.0))
+    wire = tendon.BASE_WEIGHT * (3.0 + 1.0)
+    assert extra[1] == extra[3] == pytest.approx(0.5 * wire / tendon.TIP_WEIGHT)
+    assert extra[0] == extra[2] == 0.0
 
 
 def test_a_tip_closing_while_its_base_is_pushed_open_turns_faster_than_alone():
     """In a free close the fingertips meet and the closing tips push the bases back open;
     the wire the bases give goes to the tips, which then turn faster than the servo's
-    speed alone turns a tip (the tendon's length), up to the joints' speed limit. (On
-    DART: Bullet's box fingertips meet askew, and their impacts throw the joints.)"""
+    speed alone turns a tip (the URDF's velocity limit), as fast as that wire allows
+    and no faster. (On DART: Bullet's box fingertips meet askew, and their impacts
+    throw the joints.)"""
     b = backends.create("dart")
     b.load(scene_for("empty"))
     c = GripperController(b)
     c.command(Goal.from_percent(0.0, 100.0))
     alone = reference_speed(P.SERVO_TORQUE_AT_FULL_EFFORT) / tendon.TIP_WEIGHT
-    fastest = 0.0
+    fastest, beyond_wire = 0.0, 0.0
     for _ in range(80):
+        before = b.joint_velocities()
         c.step()
         qd = b.joint_velocities()
+        both = all(p == "close_tip" for p in c.actuation.phases)
+        paid = sum(max(-before[base], 0.0) for base in (0, 2)) * tendon.BASE_WEIGHT
         for f, (base, tip) in enumerate(((0, 1), (2, 3))):
             if c.actuation.phases[f] == "close_tip" and qd[base] < -0.5:
                 fastest = max(fastest, qd[tip])
+                if both:  # the servo's speed and half the wire both bases paid last period
+                    beyond_wire = max(beyond_wire, qd[tip] - alone - 0.5 * paid / tendon.TIP_WEIGHT)
     b.close()
-    assert fastest > 1.1 * alone
-    assert fastest < P.JOINT_VELOCITY_LIMIT * 1.05
+    assert fastest > P.JOINT_VELOCITY_LIMIT
+    assert beyond_wire < 0.05 * P.JOINT_VELOCITY_LIMIT

@@ -98,12 +98,14 @@ def test_a_knocked_over_can_stops_rolling(engine):
         sim.close()
 
 
-def test_bullet_gives_rolling_friction_rows_only_to_the_solver_that_uses_them():
-    """The exact MLCP solver leaves rolling and spinning friction out of its problem (they
-    cost 15-18 % of a step for nothing), so the Dantzig backend creates none: a can
-    rolling on the floor takes the same path, bit for bit, with them or without them.
-    Sequential impulses use them, so that backend keeps them. Fails if a pybullet ever solves them in the MLCP
-    (then the rows carry physics again and must come back)."""
+def test_bullet_gives_rolling_friction_rows_only_to_sequential_impulses():
+    """Under the exact MLCP solver an angular damping carries the objects' rolling
+    resistance, and the Dantzig backend creates no rolling or spinning friction rows (they
+    cost 15-18 % of a step). With Bullet's friction cone on, the MLCP left such rows out of
+    its problem (a rolling can's path came out bit for bit equal with them); with the cone
+    off (bullet.py, _CONE_FRICTION) it solves them, so leaving them out is a choice: the
+    same can then rolls millimetres further in half a second. Sequential impulses keep
+    them."""
     def rolling_can(solver, rows):
         b = backends.create("bullet", solver=solver)
         try:
@@ -125,5 +127,6 @@ def test_bullet_gives_rolling_friction_rows_only_to_the_solver_that_uses_them():
 
     rolling, without = rolling_can("dantzig", rows=False)
     assert rolling == 0.0
-    assert rolling_can("dantzig", rows=True)[1] == without  # the MLCP ignores the rows
+    with_rows = rolling_can("dantzig", rows=True)[1]
+    assert max(math.dist(a, b) for a, b in zip(with_rows, without)) > 1e-3  # the rows act
     assert rolling_can("si", rows=False)[0] == pytest.approx(P.OBJECT_ROLLING_FRICTION)

@@ -42,9 +42,12 @@ Bullet knowledge kept here:
 * The proximity rays are cast in the sensor links' frames, one ``rayTestBatch``
   per sensor, and see only collision group 1 (objects and floor), never the
   gripper (group 2).
-* The exact MLCP solver leaves rolling and spinning friction out of its problem:
-  objects get those rows only under sequential impulses (they were 15-18 % of a
-  step); an angular damping carries the rolling resistance on both solvers.
+* Objects get rolling and spinning friction rows only under sequential impulses
+  (they are 15-18 % of a step); an angular damping carries the rolling resistance
+  on both solvers. (With Bullet's friction cone, off here, the exact MLCP solver
+  left such rows out of its problem altogether.)
+* Bullet's friction cone is off (_CONE_FRICTION): at the fingertips' contact with
+  each other it gave the sliding direction no friction.
 """
 import math
 import os
@@ -82,6 +85,18 @@ _SI_RESIDUAL = 1e-4
 #: RMS at the joints); 1e-6 and 1e-5 hold it still with < 0.03 mm penetration,
 #: 1e-5 with the least slip of the box (0.5 mm).
 _DANTZIG_CFM = 1e-5
+#: Bullet's implicit friction cone (its default) is off: each contact's two friction
+#: directions are bounded by mu N each (a pyramid), as DART bounds them. Under the cone
+#: (btMultiBodyConstraintSolver::resolveConeFrictionConstraintRows) both directions
+#: share one circle of radius mu N, split by the angle of their unclipped impulses; at
+#: the fingertips' contact with each other one direction is the joints' axis, along
+#: which neither finger can move, so its row has no mobility, its impulse is noise over
+#: a vanishing effective mass, and it took the whole circle: the sliding direction got
+#: no friction at all (0.04 N of 18.6 N allowed). Two fingers pressed tip to tip past
+#: the vertical (their free close) then toggled: one pushed the other open whatever
+#: the friction (the same with mu 0, 1 and 10), where DART holds them symmetric from
+#: mu 0.3 up. Measured by bench/fidelity.py's free close (see the README).
+_CONE_FRICTION = 0
 #: The most force the flange's fixed constraint applies to hold the palm, N. CHOSEN:
 #: far above any load on the gripper (a 20 kg pinch is 196 N) and below what would
 #: fling it; the arm's own limits are its joints' torques, checked by the mount.
@@ -124,6 +139,7 @@ class BulletBackend(Backend):
             p.setPhysicsEngineParameter(solverResidualThreshold=_SI_RESIDUAL)
         if self._solver_iterations:
             p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
+        p.setPhysicsEngineParameter(enableConeFriction=_CONE_FRICTION)
         p.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.scene = scene
         floor = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE))
@@ -280,17 +296,19 @@ class BulletBackend(Backend):
             else:
                 raise ValueError("unknown shape %r" % spec.shape)
             body = p.createMultiBody(0.0 if spec.fixed else spec.mass, col, vis)  # 0: static
-        # Rolling and spinning friction rows only for sequential impulses: the exact MLCP
-        # solver leaves them out of its problem, so they cost ~10 us a step (15-18 % of
-        # it, holding the soup can) for nothing: with and without them, the can's push,
-        # creep, pinch and hold jitter and a rolling can's path came out bit for bit equal.
+        # Rolling and spinning friction rows only for sequential impulses: under the exact
+        # MLCP solver the angular damping below carries the rolling resistance, and the
+        # rows would cost ~10 us a step (15-18 % of it, holding the soup can). (Under
+        # Bullet's friction cone the MLCP left them out of its problem: with and without
+        # them the can's push, creep, pinch and hold jitter came out bit for bit equal;
+        # with the cone off it solves them, test_object_validation.)
         rows = self.solver == "si"
         p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
                          rollingFriction=P.OBJECT_ROLLING_FRICTION if rows else 0.0,
                          spinningFriction=P.OBJECT_SPINNING_FRICTION if rows else 0.0)
         info = p.getDynamicsInfo(body, -1)
         if info[0] > 0.0:
-            # The exact MLCP solver ignores rolling friction (above; a rolling can lost a
+            # The exact MLCP solver has no rolling friction rows (above; a rolling can lost a
             # third of its speed in 20 s, against a stop in 4 s with sequential impulses),
             # so the rolling resistance is also an angular damping, as in the DART backend:
             # the torque of the weight's rolling resistance at OBJECT_ROLLING_REFERENCE_SPIN.

@@ -166,19 +166,16 @@ class Algorithm1Actuation(Actuation):
         # joint into a stop: within the period it covers at most half the way there
         # (DART exploded when a base met its stop at the tendon's 4.5 rad/s).
         lo, hi, friction = P.JOINT_LOWER, P.JOINT_UPPER, P.SERVO_BACKDRIVE_FRICTION
-        v_max = P.JOINT_VELOCITY_LIMIT
         half_rate = 0.5 / T
         speeds, limits = [], []
         # Closing, the wire a held joint gives back as it is pushed open goes on to the
-        # joint the tendon moves (tendon.given_back), up to the fastest a joint turns.
+        # joints the tendon moves (tendon.given_back). That wire, not the servo's speed,
+        # bounds them then: a tip taking up its base's wire turns faster than the servo
+        # alone turns it (JOINT_VELOCITY_LIMIT, the URDF's limit; capped there, the free
+        # close's tips waited 0.06 s on DART for wire the bases had already paid out).
         given = tendon.given_back(routes, qd) if speed > 0.0 else (0.0,) * 4
         for route, target, qj, tj, extra in zip(routes, targets, q, torques, given):
-            if not route:
-                v = _HOLD_RATE * (target - qj)
-            elif extra:
-                v = min(route * speed + extra, v_max)
-            else:
-                v = route * speed
+            v = route * speed + extra if route else _HOLD_RATE * (target - qj)
             v_lo, v_hi = (lo - qj) * half_rate, (hi - qj) * half_rate
             speeds.append(v_lo if v < v_lo else v_hi if v > v_hi else v)
             limits.append(tj if tj > friction else friction)

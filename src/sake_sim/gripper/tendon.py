@@ -47,24 +47,35 @@ def closure_rate(velocities):
 
 
 def given_back(routes, velocities):
-    """The extra speed (rad/s, per joint) the tendon's length gives the joint it moves in a
-    finger while the finger's other joint, held, is pushed open: that joint pays wire
-    back at ``w_held * speed``, and the wire is one length, so the moving joint takes it
-    up at its route's share (closure speed per joint speed, ``routes`` as the
-    controller's). Algorithm 1 says the same of the targets: line 18 aims the tip at
-    newPos minus the *measured* base. Only wire given back counts: a held joint that
-    closes is closed by its own hold, and taking wire for it would turn a gripping
-    joint's motor round with another joint's jitter. A finger whose two joints the
-    tendon moves (pressing) or neither gives nothing. Joint order as ``closure``."""
+    """The extra speed (rad/s, per joint) the tendon's length gives the joints it moves
+    while a held joint, the other of its finger, is pushed open: that joint pays wire
+    back at ``w_held * speed``, and the wire is one length through both fingers (one
+    tension: the servo's spool does not tell the fingers apart), so the wire both
+    fingers give back is shared out equally among the joints taking it up, each at its
+    route's share (closure speed per joint speed, ``routes`` as the controller's).
+    Algorithm 1 says the same of the targets: line 18 aims the tip at newPos minus the
+    *measured* base. (Each finger's own wire to its own tip was a loop that fed on
+    itself: the finger pushed open faster curled its tip faster, which pushed its own
+    base open faster still; in a free close on Bullet one finger's tip rode over the
+    other's.) Only wire given back counts: a held joint that closes is closed by its
+    own hold, and taking wire for it would turn a gripping joint's motor round with
+    another joint's jitter. A finger whose two joints the tendon moves (pressing) or
+    neither takes none and gives none. Joint order as ``closure``."""
     out = [0.0, 0.0, 0.0, 0.0]
+    wire, takers = 0.0, []
     for base in (0, 2):
         tip = base + 1
         if (routes[base] > 0.0) == (routes[tip] > 0.0):
             continue
         moving, held = (base, tip) if routes[base] > 0.0 else (tip, base)
-        wire = -WEIGHTS[held] * velocities[held]
-        if wire > 0.0:
-            out[moving] = routes[moving] * wire
+        takers.append(moving)
+        paid = -WEIGHTS[held] * velocities[held]
+        if paid > 0.0:
+            wire += paid
+    if wire > 0.0:
+        share = wire / len(takers)
+        for moving in takers:
+            out[moving] = routes[moving] * share
     return out
 
 
