@@ -87,8 +87,10 @@ def test_both_engines_read_the_same_efforts_and_forces_on_the_same_grip():
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_free_close_runs_at_the_servos_speed(engine):
     """The bases close at the servo's no-load speed at 100 % effort's PWM (through the
-    base's pulley), so the fingertips meet in about 0.4 s; the close then comes to rest.
-    (Issue 12's 0.5-0.7 s is not met with box fingers: bench/fidelity.py.)"""
+    base's pulley), so the fingertips meet in about 0.4 s; the tips then curl, taking up
+    the wire the bases give back, and the close is still within issue 12's 0.5-0.7 s,
+    the two fingers level (on Bullet: its sequential impulses while the fingers touch,
+    backends/bullet.py _SELF_CONTACT_GAP; 1.07 s and 0.40 rad apart before)."""
     from sake_sim.gripper.controller import GripperController
     from sake_sim.gripper.driver import Goal
     from sake_sim.scenes.objects import scene_for
@@ -100,8 +102,7 @@ def test_a_free_close_runs_at_the_servos_speed(engine):
     expected = reference_speed(P.SERVO_TORQUE_AT_FULL_EFFORT) / tendon.BASE_WEIGHT
     assert b.joint_velocities()[0::2] == pytest.approx((expected, expected), rel=0.02)
     b.close()
-    r = F.free_close(engine, seconds=2.0)
+    r = F.free_close(engine)  # bench/fidelity.py's 1.5 s (DART's bases creep on: README)
     assert r["closure"] > 0.7
-    if engine == "dart":  # Bullet's box fingertips meet askew and slide for ~1.1 s
-        assert r["still_after"] < 0.8  # it comes to rest (no chatter); 0.82 s before the tips
-        # took up the wire the pushed-open bases gave back
+    assert 0.5 <= r["still_after"] <= 0.7
+    assert r["asymmetry"] <= 0.05

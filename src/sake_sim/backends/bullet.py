@@ -97,6 +97,24 @@ _DANTZIG_CFM = 1e-5
 #: the friction (the same with mu 0, 1 and 10), where DART holds them symmetric from
 #: mu 0.3 up. Measured by bench/fidelity.py's free close (see the README).
 _CONE_FRICTION = 0
+#: pybullet's own defaults for its sequential impulses (getPhysicsEngineParameters; the
+#: residual as above), which the exact solver falls back to when its MLCP fails.
+_PYBULLET_ITERATIONS = 50
+_PYBULLET_RESIDUAL = 1e-7
+#: While the two fingers are this close to each other (any link of one to any of the
+#: other, m), the step is solved by sequential impulses, not the exact MLCP solver:
+#: Bullet's MLCP mishandles a contact between two links of one multibody (two sibling
+#: links of a test body went through each other under it and not under sequential
+#: impulses; the fingertips pressed together past the vertical slid apart, one pushing
+#: the other open, whatever their friction, where DART holds them level). CHOSEN: more
+#: than the fingertips close on each other in a control period (two 0.11 m fingers at
+#: the joints' 7.7 rad/s: 17 mm in 10 ms), so the switch comes before they touch.
+_SELF_CONTACT_GAP = 0.02
+#: Sequential impulses' iterations while the fingers touch. CHOSEN: with fewer a grasp
+#: under the tendon's torque limits does not converge (module docstring: 300 left the
+#: held mustard bottle rocking at 0.023 rad/s, 1000 held it at 0.006, as Dantzig does);
+#: the residual (_SI_RESIDUAL) ends most steps' iterations early.
+_SELF_CONTACT_ITERATIONS = 1000
 #: The most force the flange's fixed constraint applies to hold the palm, N. CHOSEN:
 #: far above any load on the gripper (a 20 kg pinch is 196 N) and below what would
 #: fling it; the arm's own limits are its joints' torques, checked by the mount.
@@ -133,12 +151,11 @@ class BulletBackend(Backend):
         p.setTimeStep(self.timestep)
         p.setGravity(0, 0, P.GRAVITY)
         if self.solver == "dantzig":
-            p.setPhysicsEngineParameter(constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG,
-                                        globalCFM=_DANTZIG_CFM)
+            self._use_sequential_impulses(False)
         else:
             p.setPhysicsEngineParameter(solverResidualThreshold=_SI_RESIDUAL)
-        if self._solver_iterations:
-            p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
+            if self._solver_iterations:
+                p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
         p.setPhysicsEngineParameter(enableConeFriction=_CONE_FRICTION)
         p.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.scene = scene
@@ -168,6 +185,9 @@ class BulletBackend(Backend):
         self._links = links
         self._link_names = {i: n for n, i in links.items()}
         self._joints = [index[j] for j in names.FINGER_JOINTS]
+        one, other = ([links[names.link_of(f, part)] for part in names.SEGMENTS]
+                      for f in names.FINGERS)
+        self._finger_pairs = [(a, b) for a in one for b in other]  # _fingers_meet
         self._mount = [index[j] for j in self.mount_joints if j in index]  # the body's own
         self._mount_limits = [p.getJointInfo(g, j)[10] for j in self._mount]  # effort, URDF
         self._state_joints = self._joints + self._mount  # one getJointStates call
@@ -350,6 +370,10 @@ class BulletBackend(Backend):
         # builds a partial on every call (~1 us each).
         cid = self._p._client
         g = self._gripper
+        if self.solver == "dantzig":
+            meet = self._fingers_meet()
+            if meet != self._sequential:
+                self._use_sequential_impulses(meet)
         path = self._advance_arm(n) if self._arm is not None else None
         calls, substeps = (n, 1) if path is not None else (1, n)
         if substeps != self._substeps:
@@ -391,6 +415,28 @@ class BulletBackend(Backend):
         if self._objects:  # first: a thrown object is the cause when fingers blow up too
             self.check_objects()
         self.check_finite(self._q, self._qd)
+
+    def _use_sequential_impulses(self, on):
+        """The exact MLCP solver (``on`` False) or, while the fingers touch each other,
+        sequential impulses (_SELF_CONTACT_GAP); each as pybullet would run it alone
+        (pybullet prints two lines at each switch)."""
+        p = self._p
+        if on:
+            p.setPhysicsEngineParameter(constraintSolverType=p.CONSTRAINT_SOLVER_LCP_SI,
+                                        globalCFM=0.0, solverResidualThreshold=_SI_RESIDUAL,
+                                        numSolverIterations=_SELF_CONTACT_ITERATIONS)
+        else:
+            p.setPhysicsEngineParameter(
+                constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG, globalCFM=_DANTZIG_CFM,
+                solverResidualThreshold=_PYBULLET_RESIDUAL,
+                numSolverIterations=int(self._solver_iterations or _PYBULLET_ITERATIONS))
+        self._sequential = on
+
+    def _fingers_meet(self):
+        """Whether any link of one finger is within _SELF_CONTACT_GAP of the other's."""
+        g, cid, gap = self._gripper, self._p._client, _SELF_CONTACT_GAP
+        return any(pybullet.getClosestPoints(g, g, gap, a, b, physicsClientId=cid)
+                   for a, b in self._finger_pairs)
 
     def _palm_moves(self, path):
         if self._arm is not None:
