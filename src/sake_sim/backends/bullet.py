@@ -11,7 +11,12 @@ Bullet knowledge kept here:
   exactly (each finger 39.8 N on the fixed 60 mm box, as DART) and lets held
   objects rest. (With the earlier per-joint motor model it had flung jammed
   fingertips in a close without object to pybullet's 100 rad/s clamp; with the
-  tendon's routing they stay below ~20 rad/s.)
+  tendon's routing they stay below ~20 rad/s.) Except while the two fingers touch
+  each other (within _SELF_CONTACT_GAP): the MLCP mishandles a contact between two
+  links of one multibody (the fingertips pressed together slid apart whatever their
+  friction, and a tip was thrown through its open stop at the 100 rad/s clamp), so
+  those steps are solved by sequential impulses with 1000 iterations, and the free
+  close ends level, as on DART.
 * pybullet has no joint springs: the spring torques go in with TORQUE_CONTROL,
   which acts on top of the joint's velocity motor but lasts one
   ``stepSimulation`` call. ``step(n)`` makes that one call with
@@ -95,7 +100,10 @@ _DANTZIG_CFM = 1e-5
 #: no friction at all (0.04 N of 18.6 N allowed). Two fingers pressed tip to tip past
 #: the vertical (their free close) then toggled: one pushed the other open whatever
 #: the friction (the same with mu 0, 1 and 10), where DART holds them symmetric from
-#: mu 0.3 up. Measured by bench/fidelity.py's free close (see the README).
+#: mu 0.3 up. The cone acts in sequential impulses only (the MLCP bounds each row,
+#: and falls back to them when it fails); with the fingers' contact solved by them
+#: (_SELF_CONTACT_GAP) the free close ended 0.57 rad apart under the cone, 0.0003 rad
+#: without it (bench/fidelity.py).
 _CONE_FRICTION = 0
 #: pybullet's own defaults for its sequential impulses (getPhysicsEngineParameters; the
 #: residual as above), which the exact solver falls back to when its MLCP fails.
