@@ -115,13 +115,15 @@ _PYBULLET_RESIDUAL = 1e-7
 #: links of a test body went through each other under it and not under sequential
 #: impulses; the fingertips pressed together past the vertical slid apart, one pushing
 #: the other open, whatever their friction, where DART holds them level). CHOSEN: more
-#: than the fingertips close on each other in a control period (two 0.11 m fingers at
-#: the joints' 7.7 rad/s: 17 mm in 10 ms), so the switch comes before they touch.
+#: than the fingers close on each other in a control period before they touch (two
+#: 0.11 m fingers on bases at the servo's 4.6 rad/s: 10 mm in 10 ms; a tip alone at
+#: the joints' 7.7 rad/s, 0.06 m long: 5 mm), so the switch comes before the contact.
 _SELF_CONTACT_GAP = 0.02
 #: Sequential impulses' iterations while the fingers touch. CHOSEN: with fewer a grasp
-#: under the tendon's torque limits does not converge (module docstring: 300 left the
-#: held mustard bottle rocking at 0.023 rad/s, 1000 held it at 0.006, as Dantzig does);
-#: the residual (_SI_RESIDUAL) ends most steps' iterations early.
+#: under the tendon's torque limits does not converge (module docstring); with them as
+#: the whole solver, 300 left the held mustard bottle rocking at 0.023 rad/s, 1000 held
+#: it at 0.006 (Dantzig: 0.005) and met every figure of bench/fidelity.py, at 6-8x
+#: Dantzig's time per grasp. The residual (_SI_RESIDUAL) ends easy steps early.
 _SELF_CONTACT_ITERATIONS = 1000
 #: The most force the flange's fixed constraint applies to hold the palm, N. CHOSEN:
 #: far above any load on the gripper (a 20 kg pinch is 196 N) and below what would
