@@ -189,16 +189,21 @@ class DriverContract(unittest.TestCase):
         sub = rospy.Subscriber(ACTION + "/status", GoalStatusArray,
                                lambda m: got.append((m.header.stamp.to_sec(), rospy.get_time())))
         end = time.monotonic() + 30.0
-        while len(got) < 5 and time.monotonic() < end:
+        while len(got) < 16 and time.monotonic() < end:
             time.sleep(0.01)
         sub.unregister()
-        self.assertGreaterEqual(len(got), 5)
+        self.assertGreaterEqual(len(got), 16)
         for (s0, _), (s1, _) in zip(got, got[1:]):
             self.assertGreaterEqual(s1, s0)  # a status on a change can share a period's stamp
         self.assertGreater(got[-1][0], got[0][0])  # its time advances (not frozen where set)
         for stamp, now in got:  # and it is sim time (not the wall clock's 1.7e9 s); the
             # status and /clock come over two connections, either may arrive first
             self.assertLess(abs(stamp - now), 5.0)
+        # At actionlib's default 5 Hz of sim time, the physics loop waking the publisher
+        # (ros/status.py): the last ten, well after the earlier tests' goals ended (each
+        # end publishes a status of its own), each stamped when its thread ran.
+        gaps = sorted(s1 - s0 for (s0, _), (s1, _) in zip(got[-11:], got[-10:]))
+        self.assertAlmostEqual(gaps[len(gaps) // 2], 0.2, delta=0.011, msg=gaps)
 
 
 if __name__ == "__main__":

@@ -54,6 +54,10 @@ class ArmEndpoint:
         self.server.start()
 
     @property
+    def action_server(self):
+        return self.server
+
+    @property
     def _mount(self):
         return self.gripper.controller.mount  # a divergence recovery makes a new one
 

@@ -45,6 +45,7 @@ from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import arm as arm_ros
 from sake_sim.ros import interface, publishing
+from sake_sim.ros.status import StatusTicker
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
 
@@ -160,6 +161,10 @@ class GripperEndpoint:
 
     def start(self):
         self.server.start()
+
+    @property
+    def action_server(self):
+        return self.server.action_server  # (the SimpleActionServer's ActionServer)
 
     def goal_from_msg(self, cmd):
         return interface.goal_from_msg(cmd)
@@ -339,6 +344,8 @@ class SimNode:
         self.several = len(self.endpoints) > 1
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
+        #: The action servers' periodic status, woken by the physics loop (ros/status.py).
+        self.status = StatusTicker(self.sim.period)
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
         rospy.loginfo("sake_sim: %d gripper(s) %s (%s model, %s mount) on %s over %s, "
@@ -385,6 +392,7 @@ class SimNode:
                     pass
         for ep in self.endpoints + self.arms:
             ep.start()
+            self.status.take_over(ep.action_server)
         rospy.loginfo("sake_sim: ready")
         rospy.spin()
 
@@ -395,6 +403,7 @@ class SimNode:
         inside a step when rospy starts shutting down.
         """
         self._stop.set()
+        self.status.stop()
         for g in self.sim.grippers.values():
             g.abort_all()
         for arm in self.arms:
@@ -428,6 +437,7 @@ class SimNode:
             n += 1
             for arm in self.arms:
                 arm.after_step()
+            self.status.tick(n)
             for g in self.sim.grippers.values():
                 if len(g.faults) and g.faults[-1] is not self._reported.get(g.name):
                     self._reported[g.name] = g.faults[-1]
