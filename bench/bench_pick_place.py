@@ -5,8 +5,13 @@ A real roslaunch of launch/pick_place.launch (real_time_factor:=0, the arm and t
 gripper, robot_state_publisher) and, in a client process, the same PickPlace as
 ``rosrun sake_sim pick_place``: the episode's sim time (from /clock) over its wall
 time is the real-time factor; the can's distance from its target, its tilt and
-the fingers after the open are its outcome. The stack's cost over the engine's
-step on the arm is bench_engines.py's: python bench/bench_engines.py --mount iiwa.
+the fingers after the open are its outcome. The engine's ceiling is the episode's
+sim time over the wall time the node spent inside the engine's own step calls (from
+the node's ~performance totals nearest the episode's ends): the most any stack
+could reach on this engine in that hour; the stack's share is the rest of the
+episode's wall time (1 - factor / ceiling): sake_sim's Python, ROS and the host.
+The stack's cost over the engine's step on the arm at rest is bench_engines.py's:
+python bench/bench_engines.py --mount iiwa.
 A second table gives the CPU each process of the ROS graph spent over the
 episode (from /proc, between the client's start and its result) and how many of
 the machine's cores were busy on average: unpaced, the node's physics thread
@@ -101,6 +106,7 @@ def run(engine):
 
 def client():
     import rospy
+    from diagnostic_msgs.msg import DiagnosticStatus
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
     from sake_sim.ros.pick_place import PickPlace
@@ -117,18 +123,30 @@ def client():
         time.sleep(0.05)
     rospy.init_node("bench_pick_place", disable_signals=True)
     topic = "/ezgripper/main/objects/soup_can"
+    totals = []  # (sim, engine) seconds, the node's running totals (its ~performance)
+
+    def on_performance(msg):
+        v = {kv.key: kv.value for kv in msg.values}
+        totals.append((float(v["sim time (s)"]), float(v["engine time (s)"])))
+    rospy.Subscriber("/ezgripper/performance", DiagnosticStatus, on_performance)
     pp = PickPlace("/ezgripper/main", "soup_can")
     print("START", flush=True)
     t0, w0 = rospy.get_time(), time.monotonic()
     target = pp.run((0.0, 0.3, 0.0))
     sim, wall = rospy.get_time() - t0, time.monotonic() - w0
+    t1 = t0 + sim
+    # the engine's ceiling over the episode: between the node's figures nearest its ends
+    inside = [t for t in totals if t0 - 0.5 <= t[0] <= t1 + 0.5]
+    ceiling = ((inside[-1][0] - inside[0][0]) / (inside[-1][1] - inside[0][1])
+               if len(inside) > 1 else math.nan)
     rospy.sleep(1.0)
     end = rospy.wait_for_message(topic, PoseStamped, 30).pose
     q = end.orientation
     tilt = math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (q.x * q.x + q.y * q.y)))))
     js = rospy.wait_for_message("/joint_states", JointState, 30)
     fingers = max(p for n, p in zip(js.name, js.position) if "knuckle" in n)
-    print("RESULT", dict(sim=sim, wall=wall, rtf=sim / wall, tilt=tilt, fingers=fingers,
+    print("RESULT", dict(sim=sim, wall=wall, rtf=sim / wall, ceiling=ceiling, tilt=tilt,
+                         fingers=fingers,
                          miss=math.hypot(end.position.x - target[0],
                                          end.position.y - target[1])), flush=True)
 
@@ -140,17 +158,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=3)
     args = ap.parse_args()
-    print("| engine | episode, sim (s) | wall (s) | unpaced (x real time) | can from target (mm) "
-          "| tilt (deg) | fingers after the open (rad, largest) |")
-    print("|---|---|---|---|---|---|---|")
+    print("| engine | episode, sim (s) | wall (s) | unpaced (x real time) | the engine's ceiling "
+          "(x real time) | the stack's share | can from target (mm) | tilt (deg) "
+          "| fingers after the open (rad, largest) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     cpu = {}
     for engine in backends.ENGINES:
         rs = [run(engine) for _ in range(args.runs)]
         med = {k: statistics.median(r[k] for r in rs) for k in rs[0] if k != "cpu"}
-        print("| %s | %.1f | %.2f | %.1f (%s) | %.1f | %.2f | %.3f |" % (
+        share = statistics.median(1.0 - r["rtf"] / r["ceiling"] for r in rs)
+        print("| %s | %.1f | %.2f | %.1f (%s) | %.1f | %.0f %% | %.1f | %.2f | %.3f |" % (
             engine, med["sim"], med["wall"], med["rtf"],
-            ", ".join("%.1f" % r["rtf"] for r in rs), 1000 * med["miss"], med["tilt"],
-            med["fingers"]))
+            ", ".join("%.1f" % r["rtf"] for r in rs), med["ceiling"], 100 * share,
+            1000 * med["miss"], med["tilt"], med["fingers"]))
         cpu[engine] = rs
     names = PROCESSES + ("client",)
     print()

@@ -85,6 +85,10 @@ class Backend(abc.ABC):
         self.mount_joints = build_urdf.mount_joints(self.urdf_path)
         #: The mount joints' positions after reset (place_mount).
         self.mount_home = (0.0,) * len(self.mount_joints)
+        #: Wall seconds spent inside the engine's own step calls (pybullet.stepSimulation,
+        #: dartpy's World.step) since the backend was made: with the sim time, the most
+        #: any stack on this engine could reach here (bench_engines' "ceiling").
+        self.engine_seconds = 0.0
 
     # --- life cycle ---------------------------------------------------------
     def place_mount(self, scene):

@@ -56,6 +56,7 @@ Bullet knowledge kept here:
 """
 import math
 import os
+import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -419,7 +420,9 @@ class BulletBackend(Backend):
             for link, force, at in carried:  # (external forces, too, last one call)
                 pybullet.applyExternalForce(g, link, force, at, pybullet.WORLD_FRAME,
                                             physicsClientId=cid)
+            t = time.perf_counter()
             pybullet.stepSimulation(physicsClientId=cid)
+            self.engine_seconds += time.perf_counter() - t
         self._steps += n
         self._read_state()
         if self._objects:  # first: a thrown object is the cause when fingers blow up too

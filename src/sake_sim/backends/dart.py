@@ -27,6 +27,7 @@ pairs sank).
 import math
 import operator
 import os
+import time
 from xml.sax.saxutils import quoteattr
 
 import dartpy as dart
@@ -541,8 +542,10 @@ class DartBackend(Backend):
                 and max(q) < P.JOINT_UPPER - _INSIDE):  # else: all well inside their stops
             self._update_stops(velocities)
         w = self._world
+        t = time.perf_counter()
         for _ in range(n):
             w.step(False)
+        self.engine_seconds += time.perf_counter() - t
         self._steps += n
         self._read_state()
         if self._objects:  # first: a thrown object is the cause when fingers blow up too

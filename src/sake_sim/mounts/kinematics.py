@@ -90,7 +90,8 @@ def chain_from_urdf(path, root, tip, text=None, massless=()):
 
 class Kinematics:
     """Palm pose <-> joint angles of one chain (positions in the chain root's frame, m;
-    rotations as 3x3 row lists)."""
+    rotations as 3x3 row lists). One thread's at a time, as KDL's solvers are (they
+    keep their working state between calls, and so do the frames here)."""
 
     def __init__(self, path, root, tip, text=None, massless=()):
         self.chain, self.joints, self.limits = chain_from_urdf(path, root, tip, text, massless)
@@ -103,6 +104,13 @@ class Kinematics:
             lower[i], upper[i] = max(lo, -1e3), min(hi, 1e3)
         self._ik = KDL.ChainIkSolverPos_NR_JL(self.chain, lower, upper, self._fk,
                                               self._ik_velocity, IK_ITERATIONS, IK_TOLERANCE)
+        # link_poses' frames, one per segment, refilled in place: a prescribed arm's
+        # links are placed every period it moves (each binding call costs ~1 us here).
+        self._segments = [(self.chain.getSegment(k).getName(), KDL.Frame())
+                          for k in range(self.chain.getNrOfSegments())]
+        self._unloaded = [KDL.Wrench() for _ in range(self.chain.getNrOfSegments() - 1)]
+        self._joints_in = [KDL.JntArray(self._n) for _ in range(3)]
+        self._torques_out, self._tip_frame = KDL.JntArray(self._n), KDL.Frame()
 
     def _array(self, q):
         a = KDL.JntArray(self._n)
@@ -113,24 +121,25 @@ class Kinematics:
     def link_poses(self, q):
         """(link name, position, quaternion (x, y, z, w)) of every link along the chain
         after the root, root to tip, for joint angles ``q``."""
-        a, out = self._array(q), []
-        for k in range(self.chain.getNrOfSegments()):
-            f = KDL.Frame()
-            self._fk.JntToCart(a, f, k + 1)
-            out.append((self.chain.getSegment(k).getName(), (f.p[0], f.p[1], f.p[2]),
-                        f.M.GetQuaternion()))
+        a, out, fk = self._array(q), [], self._fk
+        for k, (name, f) in enumerate(self._segments, 1):
+            fk.JntToCart(a, f, k)
+            p = f.p
+            out.append((name, (p[0], p[1], p[2]), f.M.GetQuaternion()))
         return out
 
     def torques(self, q, qd, qdd, force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0)):
         """Joint torques (N m) the motion q, qd, qdd needs under gravity (world -z along
         the root's z) with a load on the tip: ``force`` (N) and ``torque`` (N m, about
         the tip frame's origin), both in the root's frame, acting on the tip."""
-        n_seg = self.chain.getNrOfSegments()
+        a_q, a_qd, a_qdd = self._joints_in  # (refilled: once a period while the arm moves)
+        for i in range(self._n):
+            a_q[i], a_qd[i], a_qdd[i] = q[i], qd[i], qdd[i]
+        tip, out = self._tip_frame, self._torques_out
+        self._fk.JntToCart(a_q, tip)
         # RNE takes each segment's external wrench in that segment's frame.
-        load = self._tip(q).M.Inverse() * KDL.Wrench(KDL.Vector(*force), KDL.Vector(*torque))
-        wrenches = [KDL.Wrench() for _ in range(n_seg - 1)] + [load]
-        out = KDL.JntArray(self._n)
-        self._id.CartToJnt(self._array(q), self._array(qd), self._array(qdd), wrenches, out)
+        load = tip.M.Inverse() * KDL.Wrench(KDL.Vector(*force), KDL.Vector(*torque))
+        self._id.CartToJnt(a_q, a_qd, a_qdd, self._unloaded + [load], out)
         return tuple(out[i] for i in range(self._n))
 
     def _tip(self, q):

@@ -24,6 +24,7 @@ With ``~interface: noetic`` it speaks the later driver's interface B instead
 import math
 import sys
 import threading
+import time
 
 import actionlib
 import rospy
@@ -58,6 +59,10 @@ FEEDBACK_PERIOD = 0.05  # s of sim time between interface B feedback messages. C
 CLOCK_RATE = 100.0
 INTERFACES = ("driver", "noetic")
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
+#: The simulator's own figures (diagnostic_msgs/DiagnosticStatus, at DIAGNOSTICS_PERIOD of
+#: sim time), as Gazebo's /gazebo/performance_metrics: the real-time factor, and the
+#: time spent in the engine's own step calls (the most any stack could reach here).
+PERFORMANCE_TOPIC = "~performance"
 #: The simulated servo does not heat: it reports this temperature and voltage. CHOSEN.
 SERVO_TEMPERATURE = 35.0  # deg C (real driver warns at 65, errors at 70)
 SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
@@ -313,6 +318,7 @@ class SimNode:
         if scene_file:
             obj = scene_file
         rules = "noetic" if self.interface == "noetic" else "driver"
+        self.engine = engine
         self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules,
                               calibration_duration=calibration, model=model, mount=mount)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
@@ -326,6 +332,8 @@ class SimNode:
         # waiting on a subscriber (ros/publishing.py).
         self.clock = publishing.publisher("/clock", Clock)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
+        self.performance = publishing.publisher(PERFORMANCE_TOPIC, DiagnosticStatus)
+        self._last_performance = None  # (wall, sim, engine seconds) at the last message
         kind = NoeticEndpoint if self.interface == "noetic" else GripperEndpoint
         self.endpoints = [kind(g, bases[g.name]) for g in self.sim.grippers.values()]
         #: The arm's FollowJointTrajectory server (mount iiwa; sake_sim.ros.arm).
@@ -457,6 +465,7 @@ class SimNode:
                         self.publish_states(stamp)
                     if n % diag_every == 0:
                         self.publish_diagnostics(stamp)
+                        self.publish_performance()
                     if n % arm_every == 0:
                         for arm in self.arms:
                             arm.publish_state(stamp)
@@ -509,6 +518,25 @@ class SimNode:
             msg.effort += list(tau) + [0.0] * len(mount_q)
         if self.interface != "noetic":
             self.joints.publish(msg)
+
+    def publish_performance(self):
+        """The real-time factor and the engine's share since the last message, and the
+        running totals they come from (a benchmark takes differences of those)."""
+        wall, sim = time.monotonic(), self.sim.time
+        engine = sum(g.backend.engine_seconds for g in self.sim.grippers.values())
+        last, self._last_performance = self._last_performance, (wall, sim, engine)
+        if last is None or self.performance.get_num_connections() == 0:
+            return
+        d_wall, d_sim, d_engine = wall - last[0], sim - last[1], engine - last[2]
+        values = {"sim time (s)": "%.3f" % sim, "wall time (s)": "%.6f" % wall,
+                  "engine time (s)": "%.6f" % engine,
+                  "real-time factor": "%.2f" % (d_sim / d_wall if d_wall > 0 else math.inf),
+                  "engine's real-time factor": "%.2f" % (
+                      d_sim / d_engine if d_engine > 0 else math.inf)}
+        self.performance.publish(DiagnosticStatus(
+            level=DiagnosticStatus.OK, name="sake_sim", message="running",
+            hardware_id=self.engine,
+            values=[KeyValue(k, v) for k, v in values.items()]))
 
     def publish_diagnostics(self, stamp):
         arr = DiagnosticArray()
