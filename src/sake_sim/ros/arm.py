@@ -21,13 +21,10 @@ import types
 
 import actionlib
 import rospy
-from control_msgs.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryResult,
-                              JointTrajectoryControllerState)
-from trajectory_msgs.msg import JointTrajectoryPoint
+from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryResult
 
 from sake_sim.mounts import iiwa
 from sake_sim.mounts import joint_trajectory as JT
-from sake_sim.ros import publishing
 
 CONTROLLER = "/%s/PositionJointInterface_trajectory_controller" % iiwa.ROBOT
 ACTION = CONTROLLER + "/follow_joint_trajectory"
@@ -45,8 +42,6 @@ class ArmEndpoint:
                                              goal_cb=self.on_goal, cancel_cb=self.on_cancel,
                                              auto_start=False)
         self.guard = guard_class(types.SimpleNamespace(action_server=self.server), ACTION)
-        # written on the physics thread, never waiting on a subscriber (ros/publishing.py)
-        self.state = publishing.publisher(STATE_TOPIC, JointTrajectoryControllerState)
         self._active = None  # (goal handle, JT.Execution)
         self._following = None  # the Mount the running goal drives
 
@@ -150,17 +145,12 @@ class ArmEndpoint:
                 handle.set_aborted(FollowJointTrajectoryResult(
                     error_code=JT.INVALID_GOAL, error_string=text), text)
 
-    def publish_state(self, stamp):
+    def state_values(self):
+        """The state topic's numbers (the relay's "controller" channel, ros/relay.py):
+        the reference's positions and velocities, then the measured ones."""
         g = self.gripper
         with g.lock:
             b, mount = g.backend, self._mount
             q, qd = b.mount_positions(), b.mount_velocities()
             desired, desired_v = mount.reference(b.time)
-        msg = JointTrajectoryControllerState()
-        msg.header.stamp = stamp
-        msg.joint_names = list(iiwa.JOINTS)
-        msg.desired = JointTrajectoryPoint(positions=list(desired), velocities=list(desired_v))
-        msg.actual = JointTrajectoryPoint(positions=list(q), velocities=list(qd))
-        msg.error = JointTrajectoryPoint(positions=[d - a for d, a in zip(desired, q)],
-                                         velocities=[d - a for d, a in zip(desired_v, qd)])
-        self.state.publish(msg)
+        return tuple(desired) + tuple(desired_v) + tuple(q) + tuple(qd)

@@ -6,7 +6,8 @@ Per gripper ``<name>`` of ``~grippers`` (default ``{main: [1]}``):
 * service ``/ezgripper/<name>/calibrate`` (std_srvs/Empty),
 * ``/diagnostics`` at 1 Hz in the driver's format,
 
-plus what ROS users expect of a simulator: ``/clock`` (sim time),
+plus what ROS users expect of a simulator (the topics of every period written by the
+relay process, ros/relay.py): ``/clock`` (sim time),
 ``joint_states`` at 100 Hz, ``robot_description``, the service ``~reset_world``
 (std_srvs/Empty, as Gazebo's: the scene's initial state, the clock running on), the four proximity
 sensors as sensor_msgs/Range on ``<base>/proximity/<frame>`` (all four are
@@ -30,9 +31,8 @@ import actionlib
 import rospy
 from control_msgs.msg import GripperCommandAction
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PoseStamped
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState, Range
+from geometry_msgs.msg import Point
+from sensor_msgs.msg import Range
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty, EmptyResponse
 
@@ -42,10 +42,11 @@ from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import ticks
 from sake_sim.gripper.driver import Outcome
 from sake_sim import mounts
+from sake_sim.mounts import iiwa
 from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import arm as arm_ros
-from sake_sim.ros import interface, publishing
+from sake_sim.ros import interface, publishing, relay
 from sake_sim.ros.status import StatusTicker
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
@@ -156,9 +157,8 @@ class GripperEndpoint:
                                                    execute_cb=self.execute, auto_start=False)
         self.ranges = [publishing.publisher("%s/proximity/%s" % (base, s), Range)
                        for s in names.SENSORS]
-        self.objects = {o.name: publishing.publisher("%s/objects/%s" % (base, o.name),
-                                                     PoseStamped)
-                        for o in gripper.backend.scene.objects}
+        #: The objects whose poses go out on <base>/objects/<object> (through the relay).
+        self.objects = [o.name for o in gripper.backend.scene.objects]
         rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
         rospy.Subscriber(base + "/palm", Point, self.on_palm, queue_size=1)
         self.calibrate_srv = rospy.Service(base + "/calibrate", Empty, self.on_calibrate)
@@ -328,9 +328,6 @@ class SimNode:
         self.own_time = own_clock()
         if self.own_time:
             set_time(rospy.Time.from_sec(self.sim.time))
-        # The topics published every period are written on the physics thread, never
-        # waiting on a subscriber (ros/publishing.py).
-        self.clock = publishing.publisher("/clock", Clock)
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         self.performance = publishing.publisher(PERFORMANCE_TOPIC, DiagnosticStatus)
         self._last_performance = None  # (wall, sim, engine seconds) at the last message
@@ -343,13 +340,39 @@ class SimNode:
                 raise ValueError("mount iiwa carries one gripper; ~grippers names %d"
                                  % len(self.endpoints))
             self.arms = [arm_ros.ArmEndpoint(g, GoalGuard) for g in self.sim.grippers.values()]
-        if self.interface == "noetic":
-            self.joint_pubs = {ep.gripper.name: publishing.publisher(
-                "/%s/joint_states" % self.ns[ep.gripper.name], JointState)
-                for ep in self.endpoints}
-        else:
-            self.joints = publishing.publisher("joint_states", JointState)
         self.several = len(self.endpoints) > 1
+        # The topics published every period go out through the relay process
+        # (ros/relay.py): /clock, the joint states, the objects' poses, the arm's state.
+        channels = [relay.Channel("clock", "/clock")]
+        self._joint_channels = {}
+        if self.interface == "noetic":
+            for ep in self.endpoints:
+                self._joint_channels[ep.gripper.name] = len(channels)
+                channels.append(relay.Channel(
+                    "joints", "/%s/joint_states" % self.ns[ep.gripper.name],
+                    names=[interface.NOETIC_JOINT], fields=("position",)))
+        else:
+            names_all = []
+            for ep in self.endpoints:
+                prefix = ep.gripper.name + "/" if self.several else ""
+                names_all += [prefix + n for n in names.FINGER_JOINTS
+                              + ep.gripper.backend.mount_joints]
+            self._joint_channels[None] = len(channels)
+            channels.append(relay.Channel("joints", rospy.resolve_name("joint_states"),
+                                          names=names_all))
+        self._object_channels = []
+        for ep in self.endpoints:
+            for name in ep.objects:
+                self._object_channels.append(len(channels))
+                channels.append(relay.Channel(
+                    "pose", rospy.resolve_name("%s/objects/%s" % (ep.base, name)),
+                    frame="world"))
+        self._arm_channels = []
+        for arm in self.arms:
+            self._arm_channels.append(len(channels))
+            channels.append(relay.Channel("controller", rospy.resolve_name(arm_ros.STATE_TOPIC),
+                                          names=iiwa.JOINTS))
+        self.relay = relay.Relay(channels, rospy.get_name())
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
@@ -423,6 +446,7 @@ class SimNode:
             rospy.logwarn("sake_sim: physics thread did not stop; leaving the engines open")
             return
         self.sim.close()
+        self.relay.close()
 
     def loop(self):
         dt = self.sim.period
@@ -456,19 +480,29 @@ class SimNode:
                     rospy.logwarn("sake_sim: gripper %s: the mount is blocked with the palm at "
                                   "%.3f m and stopped there", g.name, stalled)
             if n % clock_every == 0 or n % js_every == 0:
-                stamp = rospy.Time.from_sec(self.sim.time)
+                now = self.sim.time
+                stamp = rospy.Time.from_sec(now)
                 try:
                     if self.own_time:
                         set_time(stamp)
-                    self.clock.publish(Clock(clock=stamp))  # never a stamp ahead of /clock
+                    present = {0: ()}  # /clock
                     if n % js_every == 0:
-                        self.publish_states(stamp)
+                        self.publish_states(stamp, present)
+                    if n % arm_every == 0:
+                        for arm, channel in zip(self.arms, self._arm_channels):
+                            present[channel] = arm.state_values()
+                    self.relay.publish(now, present)
                     if n % diag_every == 0:
                         self.publish_diagnostics(stamp)
                         self.publish_performance()
-                    if n % arm_every == 0:
-                        for arm in self.arms:
-                            arm.publish_state(stamp)
+                except relay.RelayError as e:
+                    if rospy.is_shutdown() or self._stop.is_set():
+                        return
+                    rospy.logfatal("sake_sim: %s; stopping (no /clock without it)", e)
+                    for g in self.sim.grippers.values():
+                        g.abort_all()
+                    rospy.signal_shutdown(str(e))
+                    return
                 except rospy.ROSException:
                     # rospy closes every topic in its own shutdown hook, possibly while
                     # this thread is between its shutdown check and a publish.
@@ -477,9 +511,11 @@ class SimNode:
                     raise
             pacer.after_step(self.sim.time)
 
-    def publish_states(self, stamp):
-        msg = JointState()
-        msg.header.stamp = stamp
+    def publish_states(self, stamp, present):
+        """The joint states and the objects' poses into ``present`` (the relay's
+        {channel: values}); the proximity sensors' Range topics, while listened to."""
+        joints = []
+        objects = iter(self._object_channels)
         for ep in self.endpoints:
             g = ep.gripper
             with g.lock:
@@ -500,24 +536,19 @@ class SimNode:
                           range=d if d <= P.PROXIMITY_RANGE else math.inf)
                 r.header.stamp, r.header.frame_id = stamp, frame
                 pub.publish(r)
-            for name, (xyz, quat) in poses.items():
-                ps = PoseStamped()
-                ps.header.stamp, ps.header.frame_id = stamp, "world"
-                (ps.pose.position.x, ps.pose.position.y, ps.pose.position.z) = xyz
-                (ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z,
-                 ps.pose.orientation.w) = quat
-                ep.objects[name].publish(ps)
+            for name in ep.objects:
+                xyz, quat = poses[name]
+                present[next(objects)] = tuple(xyz) + tuple(quat)
             if self.interface == "noetic":
                 one = interface.noetic_joint_state(C.tendon_closure(q), stamp)
-                self.joint_pubs[g.name].publish(one)
+                present[self._joint_channels[g.name]] = one.position
                 continue
-            prefix = g.name + "/" if self.several else ""
-            msg.name += [prefix + n for n in names.FINGER_JOINTS + b.mount_joints]
-            msg.position += list(q) + list(mount_q)
-            msg.velocity += list(qd) + list(mount_qd)
-            msg.effort += list(tau) + [0.0] * len(mount_q)
+            joints.append((list(q) + list(mount_q), list(qd) + list(mount_qd),
+                           list(tau) + [0.0] * len(mount_q)))
         if self.interface != "noetic":
-            self.joints.publish(msg)
+            present[self._joint_channels[None]] = (
+                [v for p, _, _ in joints for v in p] + [v for _, w, _ in joints for v in w]
+                + [v for _, _, e in joints for v in e])
 
     def publish_performance(self):
         """The real-time factor and the engine's share since the last message, and the
@@ -586,7 +617,7 @@ def main():
     rospy.init_node("ezgripper")  # a launch file's name= overrides (interface B: ezgripper_controller)
     try:
         node = SimNode()
-    except ValueError as e:
+    except (ValueError, relay.RelayError) as e:
         rospy.logfatal("sake_sim: %s", e)
         raise SystemExit(2)
     node.run()
