@@ -138,7 +138,7 @@ def client():
     # the engine's ceiling over the episode: between the node's figures nearest its ends
     inside = [t for t in totals if t0 - 0.5 <= t[0] <= t1 + 0.5]
     ceiling = ((inside[-1][0] - inside[0][0]) / (inside[-1][1] - inside[0][1])
-               if len(inside) > 1 else math.nan)
+               if len(inside) > 1 else None)  # (None: the node published no figures)
     rospy.sleep(1.0)
     end = rospy.wait_for_message(topic, PoseStamped, 30).pose
     q = end.orientation
@@ -166,6 +166,8 @@ def main():
     for engine in backends.ENGINES:
         rs = [run(engine) for _ in range(args.runs)]
         med = {k: statistics.median(r[k] for r in rs) for k in rs[0] if k != "cpu"}
+        if any(r["ceiling"] is None for r in rs):
+            raise RuntimeError("the node published no ~performance figures")
         share = statistics.median(1.0 - r["rtf"] / r["ceiling"] for r in rs)
         print("| %s | %.1f | %.2f | %.1f (%s) | %.1f | %.0f %% | %.1f | %.2f | %.3f |" % (
             engine, med["sim"], med["wall"], med["rtf"],
