@@ -33,6 +33,8 @@ from sake_sim import backends
 
 
 PROCESSES = ("ezgripper_sim", "robot_state_publisher", "rosmaster", "rosout", "roslaunch")
+#: The node's own process (ros/relay.py), a child of the node.
+RELAY = "relay"
 
 
 def cpu_seconds(pids):
@@ -50,7 +52,8 @@ def cpu_seconds(pids):
 
 
 def graph(launch_pid, client_pid):
-    """The launch's processes and the client: pid -> one of PROCESSES or "client"."""
+    """The launch's processes, the node's relay and the client: pid -> one of PROCESSES,
+    RELAY or "client"."""
     names = {launch_pid: "roslaunch", client_pid: "client"}
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
@@ -64,6 +67,8 @@ def graph(launch_pid, client_pid):
             continue
         if ppid == launch_pid:
             names[int(entry)] = next((p for p in PROCESSES if p in cmd), cmd[:30])
+        elif "sake_sim.ros.relay" in cmd:
+            names[int(entry)] = RELAY
     return names
 
 
@@ -174,7 +179,7 @@ def main():
             ", ".join("%.1f" % r["rtf"] for r in rs), med["ceiling"], 100 * share,
             1000 * med["miss"], med["tilt"], med["fingers"]))
         cpu[engine] = rs
-    names = PROCESSES + ("client",)
+    names = PROCESSES + (RELAY, "client")
     print()
     print("| engine | %s | all | cores busy |" % " | ".join(names))
     print("|---|%s---|---|" % ("---|" * len(names)))
