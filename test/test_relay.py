@@ -79,8 +79,13 @@ def test_the_relay_publishes_every_period_in_order_and_the_node_waits_for_it(mas
                 break
             time.sleep(0.2)
         time.sleep(0.5)  # (the connection made)
-        for k in range(1, 201):
+        for k in range(1, 201):  # unpaced: the relay polls
             relay.publish(0.01 * k, {0: (), 1: (k, -k, 0.0, 0.0, 0.0, 0.0)})
+        for k in range(201, 221):  # paced: it waits on the pipe, and the node wakes it
+            time.sleep(0.02)
+            relay.publish(0.01 * k, {0: (), 1: (k, -k, 0.0, 0.0, 0.0, 0.0)})
+        time.sleep(0.05)
+        assert relay.ring.counters()[3] == 1  # an idle relay waits on the pipe, not polling
         # A stopped relay: the node runs at most MAX_AHEAD periods ahead, then waits.
         os.kill(relay.process.pid, signal.SIGSTOP)
         time.sleep(0.3)  # (it finishes the periods it holds)
@@ -88,7 +93,7 @@ def test_the_relay_publishes_every_period_in_order_and_the_node_waits_for_it(mas
         done = []
 
         def write():
-            for k in range(201, 211):
+            for k in range(221, 231):
                 relay.publish(0.01 * k, {0: ()})
             done.append(True)
         writer = threading.Thread(target=write)
@@ -107,5 +112,5 @@ def test_the_relay_publishes_every_period_in_order_and_the_node_waits_for_it(mas
     header, *lines = echo.communicate(timeout=10)[0].splitlines()
     column = header.split(",").index("field.position0")
     got = [float(ln.split(",")[column]) for ln in lines]  # in order and none lost
-    assert got == [float(k) for k in range(int(got[0]), 201)], got[:5]
+    assert got == [float(k) for k in range(int(got[0]), 221)], got[:5]
     assert len(got) > 150

@@ -12,8 +12,10 @@ the messages and publishes every slot in order with the same non-blocking
 publishers (ros/publishing.py). Only numbers cross; the names, frames and topics
 are fixed when the relay starts (:class:`Channel`).
 
-The relay polls the ring: it sleeps POLL_PERIOD while nothing is new, longer the
-longer nothing comes (paced, a period only every 10 ms of wall time). It never
+The relay polls the ring: it sleeps POLL_PERIOD while nothing is new, twice as long
+each time up to POLL_LONGEST, then waits on a pipe that the node writes to only
+while the relay says it waits there (paced, a period comes only every 10 ms of
+wall time: polling alone cost the relay 5 % of a core at real time). It never
 falls more than MAX_AHEAD periods behind: the node waits for it there (as a
 roscpp publisher would block on a full socket), so its subscribers see /clock at
 most that far behind the node's own time (the stamps of what the node still
@@ -23,6 +25,7 @@ publishes itself: action results and status, Range, diagnostics).
 """
 import json
 import os
+import select
 import signal
 import struct
 import subprocess
@@ -43,6 +46,9 @@ SLOTS = 8
 #: delay paced.
 POLL_PERIOD = 0.0001
 POLL_LONGEST = 0.002
+#: The longest wait on the pipe, s: a wake the node missed (the two sides' flags
+#: crossing) costs at most this. CHOSEN: a control period of wall time at real time.
+PIPE_WAIT = 0.01
 #: How long the node waits for the relay to start and for a lagging relay before it
 #: gives up on it, s of wall time. CHOSEN: far above a start (~1 s: rospy's import
 #: and registration) and any lag of a live relay.
@@ -51,7 +57,8 @@ STALL_TIMEOUT = 30.0
 #: The node's sleep while it waits for the relay to catch up, s.
 WAIT_PERIOD = 0.0001
 
-_COUNTERS = struct.Struct("<qqq")  # periods written, periods published, relay state
+#: periods written, periods published, the relay's state, whether it waits on the pipe
+_COUNTERS = struct.Struct("<qqqq")
 _READY, _CLOSED = 1, 2  # relay state: subscribed and publishing; told to stop
 
 
@@ -162,11 +169,13 @@ class Relay:
         self.ring = Ring(self.channels)
         self._k = 0
         ns, _, base = node_name.rpartition("/")
-        spec = dict(shm=self.ring.name, name=base + "_relay",
+        self._wake_r, self._wake = os.pipe()
+        os.set_blocking(self._wake, False)
+        spec = dict(shm=self.ring.name, name=base + "_relay", wake=self._wake_r,
                     channels=[c.spec() for c in self.channels])
         env = dict(os.environ, ROS_NAMESPACE=ns or "/")
         self.process = subprocess.Popen([sys.executable, "-m", "sake_sim.ros.relay",
-                                         json.dumps(spec)], env=env)
+                                         json.dumps(spec)], env=env, pass_fds=(self._wake_r,))
         deadline = time.monotonic() + START_TIMEOUT
         while self.ring.counters()[2] != _READY:
             if self.process.poll() is not None or time.monotonic() > deadline:
@@ -189,6 +198,11 @@ class Relay:
                 time.sleep(WAIT_PERIOD)
         self._k += 1
         ring.write(self._k, stamp, present)
+        if ring.counters()[3]:  # the relay waits on the pipe: wake it
+            try:
+                os.write(self._wake, b"w")
+            except BlockingIOError:  # the pipe is full of wakes already
+                pass
 
     def close(self):
         """Tells the relay to stop once it has published everything, then frees the ring."""
@@ -196,12 +210,18 @@ class Relay:
             return
         self.ring._set(2, _CLOSED)
         try:
+            os.write(self._wake, b"w")
+        except BlockingIOError:
+            pass
+        try:
             self.process.wait(timeout=5.0)
         except subprocess.TimeoutExpired:
             self.process.kill()
             self.process.wait()
         self.ring.close()
         self.ring = None
+        os.close(self._wake)
+        os.close(self._wake_r)
 
 
 def _publishers(channels):
@@ -256,16 +276,23 @@ def main(argv=None):
     channels = [Channel(**c) for c in spec["channels"]]
     ring = Ring(channels, name=spec["shm"])
     pubs = _publishers(channels)
-    parent, done, nap = os.getppid(), 0, POLL_PERIOD
+    parent, done, nap, wake = os.getppid(), 0, POLL_PERIOD, spec["wake"]
     ring._set(2, _READY)
     try:
         while True:
-            written, _, state = ring.counters()
+            written, _, state, _ = ring.counters()
             if written == done:
                 if state == _CLOSED or os.getppid() != parent or rospy.is_shutdown():
                     break
-                time.sleep(nap)
-                nap = min(2 * nap, POLL_LONGEST)
+                if nap < POLL_LONGEST:
+                    time.sleep(nap)
+                    nap *= 2
+                    continue
+                ring._set(3, 1)  # waiting: the node writes to the pipe
+                if ring.counters()[0] == done:
+                    if select.select([wake], [], [], PIPE_WAIT)[0]:
+                        os.read(wake, 4096)
+                ring._set(3, 0)
                 continue
             nap = POLL_PERIOD
             while done < written:
