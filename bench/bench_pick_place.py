@@ -128,11 +128,12 @@ def client():
         time.sleep(0.05)
     rospy.init_node("bench_pick_place", disable_signals=True)
     topic = "/ezgripper/main/objects/soup_can"
-    totals = []  # (sim, engine) seconds, the node's running totals (its ~performance)
+    totals = []  # (sim, engine, relay wait) seconds: the node's running totals (~performance)
 
     def on_performance(msg):
         v = {kv.key: kv.value for kv in msg.values}
-        totals.append((float(v["sim time (s)"]), float(v["engine time (s)"])))
+        totals.append((float(v["sim time (s)"]), float(v["engine time (s)"]),
+                       float(v.get("relay wait time (s)", "nan"))))
     rospy.Subscriber("/ezgripper/performance", DiagnosticStatus, on_performance)
     pp = PickPlace("/ezgripper/main", "soup_can")
     print("START", flush=True)
@@ -150,7 +151,9 @@ def client():
     tilt = math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (q.x * q.x + q.y * q.y)))))
     js = rospy.wait_for_message("/joint_states", JointState, 30)
     fingers = max(p for n, p in zip(js.name, js.position) if "knuckle" in n)
-    print("RESULT", dict(sim=sim, wall=wall, rtf=sim / wall, ceiling=ceiling, tilt=tilt,
+    waited = inside[-1][2] - inside[0][2] if len(inside) > 1 else None
+    print("RESULT", dict(sim=sim, wall=wall, rtf=sim / wall, ceiling=ceiling, waited=waited,
+                         tilt=tilt,
                          fingers=fingers,
                          miss=math.hypot(end.position.x - target[0],
                                          end.position.y - target[1])), flush=True)

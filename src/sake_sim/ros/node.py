@@ -561,6 +561,7 @@ class SimNode:
         d_wall, d_sim, d_engine = wall - last[0], sim - last[1], engine - last[2]
         values = {"sim time (s)": "%.3f" % sim, "wall time (s)": "%.6f" % wall,
                   "engine time (s)": "%.6f" % engine,
+                  "relay wait time (s)": "%.6f" % self.relay.waited,
                   "real-time factor": "%.2f" % (d_sim / d_wall if d_wall > 0 else math.inf),
                   "engine's real-time factor": "%.2f" % (
                       d_sim / d_engine if d_engine > 0 else math.inf)}

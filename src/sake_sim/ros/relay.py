@@ -168,6 +168,8 @@ class Relay:
         self.channels = list(channels)
         self.ring = Ring(self.channels)
         self._k = 0
+        #: Wall seconds the node has waited for a relay MAX_AHEAD periods behind.
+        self.waited = 0.0
         ns, _, base = node_name.rpartition("/")
         self._wake_r, self._wake = os.pipe()
         os.set_blocking(self._wake, False)
@@ -189,13 +191,15 @@ class Relay:
         (s); waits while the relay is MAX_AHEAD periods behind."""
         ring = self.ring
         if self._k - ring.counters()[1] >= MAX_AHEAD:
-            deadline = time.monotonic() + STALL_TIMEOUT
+            start = time.monotonic()
+            deadline = start + STALL_TIMEOUT
             while self._k - ring.counters()[1] >= MAX_AHEAD:
                 if self.process.poll() is not None or time.monotonic() > deadline:
                     raise RelayError("the relay process %s" % (
                         "ended (exit code %s)" % self.process.returncode
                         if self.process.returncode is not None else "stalled"))
                 time.sleep(WAIT_PERIOD)
+            self.waited += time.monotonic() - start
         self._k += 1
         ring.write(self._k, stamp, present)
         if ring.counters()[3]:  # the relay waits on the pipe: wake it
