@@ -596,8 +596,8 @@ def own_clock():
     came back, deserialised on a thread of its own, the GIL passed back and forth
     (the node at half the bare simulation's speed unpaced). The node instead drops that
     subscription and sets rospy's time itself (``rospy.rostime._set_rostime``, the call
-    rospy's own /clock callback makes) as it publishes /clock, as gazebo_ros sets
-    roscpp's time from its world.
+    rospy's own /clock callback makes) as it hands each /clock to its relay, as
+    gazebo_ros sets roscpp's time from its world.
     """
     import rospy.impl.simtime as simtime
     sub = getattr(simtime, "_clock_sub", None)

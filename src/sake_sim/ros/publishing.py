@@ -1,4 +1,5 @@
-"""Publishers the physics thread writes itself, without ever waiting on a subscriber.
+"""Publishers that never wait on a subscriber: the relay's (ros/relay.py) and what the
+physics thread still sends itself (Range, ~performance).
 
 rospy offers two kinds. A publisher with a ``queue_size`` hands every message
 to a writer thread per subscriber and yields the interpreter to it
