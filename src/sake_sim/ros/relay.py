@@ -33,6 +33,14 @@ import sys
 import time
 from multiprocessing import shared_memory
 
+from control_msgs.msg import JointTrajectoryControllerState
+from geometry_msgs.msg import PoseStamped
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectoryPoint
+
+from sake_sim.ros import publishing
+
 #: Periods the node may be ahead of the relay before it waits for it. CHOSEN: 2
 #: periods (20 ms of sim time; ~2 ms of wall unpaced): enough for the relay to take
 #: a period while the node steps the next, little enough that no client sees the
@@ -228,37 +236,29 @@ class Relay:
         os.close(self._wake_r)
 
 
+_TYPES = {"clock": Clock, "joints": JointState, "pose": PoseStamped,
+          "controller": JointTrajectoryControllerState}
+
+
 def _publishers(channels):
-    from control_msgs.msg import JointTrajectoryControllerState
-    from geometry_msgs.msg import PoseStamped
-    from rosgraph_msgs.msg import Clock
-    from sensor_msgs.msg import JointState
-    from sake_sim.ros import publishing
-    types = {"clock": Clock, "joints": JointState, "pose": PoseStamped,
-             "controller": JointTrajectoryControllerState}
-    return [publishing.publisher(c.topic, types[c.kind]) for c in channels]
+    return [publishing.publisher(c.topic, _TYPES[c.kind]) for c in channels]
 
 
 def _message(c, stamp, v):
     """The message of channel ``c`` at ``stamp`` (rospy.Time) from its values ``v``."""
     if c.kind == "clock":
-        from rosgraph_msgs.msg import Clock
         return Clock(clock=stamp)
     if c.kind == "joints":
-        from sensor_msgs.msg import JointState
         msg = JointState(name=c.names)
         n = len(c.names)
         for k, field in enumerate(c.fields):
             setattr(msg, field, v[k * n:(k + 1) * n])
     elif c.kind == "pose":
-        from geometry_msgs.msg import PoseStamped
         msg = PoseStamped()
         msg.header.frame_id = c.frame
         p, o = msg.pose.position, msg.pose.orientation
         p.x, p.y, p.z, o.x, o.y, o.z, o.w = v
     else:
-        from control_msgs.msg import JointTrajectoryControllerState
-        from trajectory_msgs.msg import JointTrajectoryPoint
         n = len(c.names)
         dq, dv, q, qd = (v[k * n:(k + 1) * n] for k in range(4))
         msg = JointTrajectoryControllerState(joint_names=c.names)
