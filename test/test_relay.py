@@ -42,9 +42,16 @@ def test_a_slot_reads_back_what_was_written_and_only_the_channels_present():
         ring.close()
 
 
-def test_an_unknown_channel_kind_is_refused():
+def test_an_unknown_channel_kind_or_a_wrong_count_of_values_is_refused():
     with pytest.raises(ValueError):
         R.Channel("twist", "/x")
+    ring = R.Ring(channels())
+    try:
+        with pytest.raises(ValueError, match="takes 6 values"):
+            ring.write(1, 0.01, {1: (1.0, 2.0)})
+        assert ring.counters()[0] == 0  # nothing counted written
+    finally:
+        ring.close()
 
 
 @pytest.fixture

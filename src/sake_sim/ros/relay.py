@@ -15,7 +15,7 @@ are fixed when the relay starts (:class:`Channel`).
 The relay polls the ring: it sleeps POLL_PERIOD while nothing is new, twice as long
 each time up to POLL_LONGEST, then waits on a pipe that the node writes to only
 while the relay says it waits there (paced, a period comes only every 10 ms of
-wall time: polling alone cost the relay 5 % of a core at real time). It never
+wall time: the relay then sleeps on the pipe rather than waking to poll). It never
 falls more than MAX_AHEAD periods behind: the node waits for it there (as a
 roscpp publisher would block on a full socket), so its subscribers see /clock at
 most that far behind the node's own time (the stamps of what the node still
@@ -50,8 +50,8 @@ MAX_AHEAD = 2
 #: Slots in the ring: more than MAX_AHEAD, so the node never writes a slot still read.
 SLOTS = 8
 #: The relay's first sleep when it found nothing new, s (then doubled up to
-#: POLL_LONGEST). CHOSEN: a tenth of a period unpaced at ~10x; at most 2 ms of
-#: delay paced.
+#: POLL_LONGEST, after which it waits on the pipe). CHOSEN: a tenth of a period
+#: unpaced at ~10x; ~3 ms of nothing new before it waits on the pipe.
 POLL_PERIOD = 0.0001
 POLL_LONGEST = 0.002
 #: The longest wait on the pipe, s: a wake the node missed (the two sides' flags
@@ -93,12 +93,9 @@ class Channel:
             raise ValueError("unknown channel kind %r" % (kind,))
         self.kind, self.topic, self.names, self.fields, self.frame = (
             kind, topic, list(names), list(fields), frame)
-
-    @property
-    def size(self):
-        """Doubles it takes in a slot."""
-        return {"clock": 0, "joints": len(self.fields) * len(self.names), "pose": 7,
-                "controller": 4 * len(self.names)}[self.kind]
+        #: The doubles it takes in a slot.
+        self.size = {"clock": 0, "joints": len(self.fields) * len(self.names), "pose": 7,
+                     "controller": 4 * len(self.names)}[kind]
 
     def spec(self):
         return dict(kind=self.kind, topic=self.topic, names=self.names, fields=self.fields,
@@ -107,7 +104,7 @@ class Channel:
 
 class Ring:
     """SLOTS slots, each a stamp, one presence flag per channel, then every channel's
-    doubles, after the three counters. The node writes, the relay reads; neither
+    doubles, after the four counters (_COUNTERS). The node writes, the relay reads; neither
     overwrites what the other still uses (MAX_AHEAD < SLOTS)."""
 
     def __init__(self, channels, name=None):
@@ -140,6 +137,9 @@ class Ring:
             values = present.get(i)
             v[1 + i] = 0.0 if values is None else 1.0
             if values is not None and c.size:
+                if len(values) != c.size:
+                    raise ValueError("channel %s takes %d values, got %d"
+                                     % (c.topic, c.size, len(values)))
                 v[off:off + c.size] = values
         self._slot.pack_into(self.shm.buf, _COUNTERS.size + (k % SLOTS) * self._slot.size, *v)
         self._set(0, k)
