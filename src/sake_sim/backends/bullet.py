@@ -289,12 +289,17 @@ class BulletBackend(Backend):
 
     def _place_arm(self, palm_too):
         """Moves the arm's static links to its joints' pose (and the gripper's palm onto
-        the flange, at rest, when ``palm_too``: a reset or a drawn pose)."""
-        p, poses = self._p, self._arm.link_poses()
+        the flange, at rest, when ``palm_too``: a reset or a drawn pose). Every period
+        the arm moves: pybullet's own functions, as in step (the client wrapper builds
+        a partial on every call)."""
+        p, poses, cid = self._p, self._arm.link_poses(), self._p._client
+        place = pybullet.resetBasePositionAndOrientation
         for name, body in self._arm_links:
-            p.resetBasePositionAndOrientation(body, *poses[name])
+            position, orientation = poses[name]
+            place(body, position, orientation, physicsClientId=cid)
         palm = self._arm.tip_pose()
-        p.changeConstraint(self._flange, palm[0], palm[1], maxForce=_FLANGE_FORCE)
+        pybullet.changeConstraint(self._flange, palm[0], palm[1], maxForce=_FLANGE_FORCE,
+                                  physicsClientId=cid)
         if palm_too:
             p.resetBasePositionAndOrientation(self._gripper,
                                               *p.multiplyTransforms(*palm, *self._palm_com))
@@ -634,8 +639,8 @@ class BulletBackend(Backend):
 
     # --- objects ------------------------------------------------------------
     def object_pose(self, name):
-        body = self._objects[name]
-        pose = self._p.getBasePositionAndOrientation(body)
+        body = self._objects[name]  # (every period: pybullet's own function, as in step)
+        pose = pybullet.getBasePositionAndOrientation(body, physicsClientId=self._p._client)
         if body in self._inertial:  # link = inertial * (link -> inertial)^-1
             pose = self._p.multiplyTransforms(*pose, *self._p.invertTransform(*self._inertial[body]))
         return pose
