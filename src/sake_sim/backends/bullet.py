@@ -639,10 +639,11 @@ class BulletBackend(Backend):
 
     # --- objects ------------------------------------------------------------
     def object_pose(self, name):
-        body = self._objects[name]  # (every period: pybullet's own function, as in step)
+        body = self._objects[name]  # (every period: pybullet's own functions, as in step)
         pose = pybullet.getBasePositionAndOrientation(body, physicsClientId=self._p._client)
         if body in self._inertial:  # link = inertial * (link -> inertial)^-1
-            pose = self._p.multiplyTransforms(*pose, *self._p.invertTransform(*self._inertial[body]))
+            pose = pybullet.multiplyTransforms(*pose, *pybullet.invertTransform(
+                *self._inertial[body]))
         return pose
 
     def set_object_pose(self, name, position, orientation=(0.0, 0.0, 0.0, 1.0)):
@@ -653,8 +654,8 @@ class BulletBackend(Backend):
         self._p.resetBasePositionAndOrientation(body, position, orientation)
         self._p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0))
 
-    def object_velocity(self, name):
-        return self._p.getBaseVelocity(self._objects[name])
+    def object_velocity(self, name):  # (every step's object check)
+        return pybullet.getBaseVelocity(self._objects[name], physicsClientId=self._p._client)
 
     # Bullet-only extras used by the picture tools.
     @property
