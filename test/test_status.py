@@ -24,6 +24,15 @@ def server(frequency):
                                  publish_status_async=publish, calls=calls, done=done)
 
 
+def wait_for(condition, timeout=5.0):
+    end = threading.Event()
+    for _ in range(int(timeout / 0.01)):
+        if condition():
+            return True
+        end.wait(0.01)
+    return condition()
+
+
 def test_takes_over_the_timer_and_publishes_at_its_rate_in_periods():
     ticker = StatusTicker(period=0.01)
     fast, slow = server(5.0), server(2.0)  # every 20 and every 50 periods
@@ -34,17 +43,27 @@ def test_takes_over_the_timer_and_publishes_at_its_rate_in_periods():
         for n in range(1, 20):
             ticker.tick(n)
         assert not fast.done.wait(0.05)  # nothing due before the 20th period
-        ticker.tick(20)
-        assert fast.done.wait(5.0)
-        assert not slow.done.is_set()
-        for n in range(21, 101):
+        for n in range(20, 101):
             ticker.tick(n)
-        deadline = threading.Event()
-        for _ in range(100):
-            if len(fast.calls) == 5 and len(slow.calls) == 2:
-                break
-            deadline.wait(0.02)
+            if n % 10 == 0:  # (the thread's turn: a status due is published)
+                assert wait_for(lambda: (len(fast.calls), len(slow.calls)) == (n // 20, n // 50))
         assert (len(fast.calls), len(slow.calls)) == (5, 2)
+    finally:
+        ticker.stop()
+
+
+def test_a_server_due_again_before_the_thread_ran_gets_one_status():
+    """As a late timer fires once: no burst of statuses when the thread was held up."""
+    ticker = StatusTicker(period=0.01)
+    fast = server(5.0)
+    ticker.take_over(fast)
+    try:
+        with ticker._cond:  # the thread cannot take the due list meanwhile
+            for n in range(1, 101):  # five times due
+                ticker.tick(n)
+        assert fast.done.wait(5.0)
+        threading.Event().wait(0.2)
+        assert len(fast.calls) == 1
     finally:
         ticker.stop()
 

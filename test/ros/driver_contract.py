@@ -199,11 +199,13 @@ class DriverContract(unittest.TestCase):
         for stamp, now in got:  # and it is sim time (not the wall clock's 1.7e9 s); the
             # status and /clock come over two connections, either may arrive first
             self.assertLess(abs(stamp - now), 5.0)
-        # At actionlib's default 5 Hz of sim time, the physics loop waking the publisher
-        # (ros/status.py): the last ten, well after the earlier tests' goals ended (each
-        # end publishes a status of its own), each stamped when its thread ran.
-        gaps = sorted(s1 - s0 for (s0, _), (s1, _) in zip(got[-11:], got[-10:]))
-        self.assertAlmostEqual(gaps[len(gaps) // 2], 0.2, delta=0.011, msg=gaps)
+        # Periodic statuses keep coming (16 above), at actionlib's 5 Hz of sim time, not at
+        # every period (the physics loop wakes the publisher, ros/status.py). Statuses of
+        # goal transitions come on top (up to twice as many in this window, on the old
+        # code too), so only a bound: under 25 Hz, far from every period's 100 Hz.
+        mean_gap = (got[-1][0] - got[0][0]) / (len(got) - 1)
+        self.assertGreater(mean_gap, 0.04, [round(s1 - s0, 3) for (s0, _), (s1, _)
+                                            in zip(got, got[1:])])
 
 
 if __name__ == "__main__":

@@ -45,11 +45,14 @@ class StatusTicker:
             self._thread.start()
 
     def tick(self, n):
-        """The physics loop's n-th period has ended: wakes the thread if a status is due."""
+        """The physics loop's n-th period has ended: wakes the thread if a status is due.
+        A server due again before the thread has run gets one status, as a late timer
+        fires once (unpaced, the thread can wait for the interpreter for several
+        periods: the statuses came in bursts)."""
         due = [s for s, every in self._every if n % every == 0]
         if due:
             with self._cond:
-                self._due += due
+                self._due += [s for s in due if s not in self._due]
                 self._cond.notify()
 
     def stop(self):
