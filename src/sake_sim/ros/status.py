@@ -4,8 +4,9 @@ Each actionlib ActionServer publishes its status list at ``actionlib_status_freq
 (5 Hz by default) from a ``rospy.Timer``: a thread asleep on rospy's sim-time
 condition. The node sets its rospy time at every 10 ms period (node.own_clock), and
 rospy wakes every sim-time sleeper at every time it sets, to check its deadline:
-unpaced, each server's timer thread woke ~2.7 times a period, 20 times more often
-than it published, and each wake took the interpreter from the physics thread.
+unpaced, each server's timer thread woke ~2.7 times a period, some 50 times for each
+status it published (one every 20 periods), and each wake took the interpreter from
+the physics thread.
 :class:`StatusTicker` stops those timers and publishes the same status
 (``ActionServer.publish_status_async``, what the timer calls) at the same sim-time
 rate from one thread of its own, which the physics loop wakes only when a status is
