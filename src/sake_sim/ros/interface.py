@@ -6,7 +6,6 @@ of the torque at 100 % effort) at the end of the move, ``stalled`` when a
 close stopped short on something, ``reached_goal`` within REACHED_TOLERANCE.
 """
 from control_msgs.msg import GripperCommandFeedback, GripperCommandResult
-from sensor_msgs.msg import JointState
 
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
@@ -58,10 +57,7 @@ def noetic_feedback(closure, torque):
                                   stalled=False, reached_goal=False)
 
 
-def noetic_joint_state(closure, stamp):
-    """Interface B publishes one joint: the knuckle angle in its own radians."""
-    js = JointState()
-    js.header.stamp = stamp
-    js.name = [NOETIC_JOINT]
-    js.position = [C.closure_to_noetic(closure)]
-    return js
+def noetic_joint_positions(closure):
+    """Interface B's joint_states: one joint (NOETIC_JOINT), the knuckle angle in its
+    own radians (the positions of its JointState, as the relay sends them)."""
+    return (C.closure_to_noetic(closure),)

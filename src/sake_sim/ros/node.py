@@ -344,6 +344,7 @@ class SimNode:
         # The topics published every period go out through the relay process
         # (ros/relay.py): /clock, the joint states, the objects' poses, the arm's state.
         channels = [relay.Channel("clock", "/clock")]
+        self._clock_channel = 0
         self._joint_channels = {}
         if self.interface == "noetic":
             for ep in self.endpoints:
@@ -485,7 +486,7 @@ class SimNode:
                 try:
                     if self.own_time:
                         set_time(stamp)
-                    present = {0: ()}  # /clock
+                    present = {self._clock_channel: ()}
                     if n % js_every == 0:
                         self.publish_states(stamp, present)
                     if n % arm_every == 0:
@@ -540,8 +541,8 @@ class SimNode:
                 xyz, quat = poses[name]
                 present[next(objects)] = tuple(xyz) + tuple(quat)
             if self.interface == "noetic":
-                one = interface.noetic_joint_state(C.tendon_closure(q), stamp)
-                present[self._joint_channels[g.name]] = one.position
+                present[self._joint_channels[g.name]] = interface.noetic_joint_positions(
+                    C.tendon_closure(q))
                 continue
             joints.append((list(q) + list(mount_q), list(qd) + list(mount_qd),
                            list(tau) + [0.0] * len(mount_q)))
