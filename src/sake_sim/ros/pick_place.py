@@ -11,6 +11,7 @@ palm lines sampled every PATH_STEP. The object's pose comes from its
 ``objects/<name>`` topic, its height from the simulator's object table.
 """
 import math
+import threading
 import time
 
 import actionlib
@@ -41,6 +42,33 @@ PLACE_MARGIN = 0.003
 JOINT_SPEED_SHARE = 0.25
 
 
+class TrackingClient(actionlib.SimpleActionClient):
+    """actionlib's SimpleActionClient without its send_goal race (ros/actionlib#206).
+
+    Its ``send_goal`` publishes the goal before it records the goal's handle, so a
+    server that accepts the goal within that window (this simulator does, unpaced)
+    has the acceptance dropped, with "Got a transition callback on a goal handle that
+    we're not tracking" in the log and ``active_cb`` never called. Here the goal's
+    transitions and feedback wait until ``send_goal`` has recorded the handle.
+    """
+
+    def __init__(self, ns, action_spec):
+        self._sending = threading.Lock()
+        super().__init__(ns, action_spec)
+
+    def send_goal(self, goal, done_cb=None, active_cb=None, feedback_cb=None):
+        with self._sending:
+            super().send_goal(goal, done_cb, active_cb, feedback_cb)
+
+    def _handle_transition(self, gh):
+        with self._sending:
+            super()._handle_transition(gh)
+
+    def _handle_feedback(self, gh, feedback):
+        with self._sending:
+            super()._handle_feedback(gh, feedback)
+
+
 class PickPlace:
     def __init__(self, gripper_action="/ezgripper/main", obj="soup_can"):
         self.obj = obj
@@ -49,8 +77,8 @@ class PickPlace:
             time.sleep(0.05)
         description = rospy.get_param("/robot_description")
         self.kin = kinematics.Kinematics(None, iiwa.LINKS[0], PALM_LINK, text=description)
-        self.arm = actionlib.SimpleActionClient(ARM_ACTION, FollowJointTrajectoryAction)
-        self.gripper = actionlib.SimpleActionClient(gripper_action, GripperCommandAction)
+        self.arm = TrackingClient(ARM_ACTION, FollowJointTrajectoryAction)
+        self.gripper = TrackingClient(gripper_action, GripperCommandAction)
         self.object_topic = gripper_action + "/objects/" + obj
         for client, name in ((self.arm, ARM_ACTION), (self.gripper, gripper_action)):
             if not client.wait_for_server(rospy.Duration(60)):
