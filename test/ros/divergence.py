@@ -21,12 +21,20 @@ class Divergence(unittest.TestCase):
         joints = JointWatcher()
         joints.wait()
         rospy.wait_for_service("/test/throw_object", timeout=60)
-        client.send_goal(goal(0.0, 100.0))
+        throw = rospy.ServiceProxy("/test/throw_object", Empty, persistent=True)
+        clock = []
+        rospy.Subscriber("/clock", Clock, lambda m: clock.append(m.clock), queue_size=1)
+        while not clock:
+            rospy.rostime.wallsleep(0.01)
+        # A slow close (10 %, ~7 s of sim time, as in driver_contract's test_09): at 100 %
+        # the unpaced node could finish it (~1 s of sim, tens of wall ms on a fast host)
+        # before the throw lands, and the goal would end SUCCEEDED, not in flight.
+        client.send_goal(goal(0.0, 10.0))
         end = rospy.Time.now() + rospy.Duration(10)
         while sum(joints.fingers()) < 0.3 and rospy.Time.now() < end:
             rospy.sleep(0.01)
-        before = rospy.wait_for_message("/clock", Clock, timeout=10).clock
-        rospy.ServiceProxy("/test/throw_object", Empty)()
+        before = clock[-1]
+        throw()
         self.assertTrue(client.wait_for_result(rospy.Duration(20)))
         self.assertEqual(client.get_state(), GoalStatus.ABORTED)
         text = client.get_goal_status_text()
