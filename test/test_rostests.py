@@ -10,6 +10,15 @@ from rosenv import ROOT, ros_env
 pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
 
 TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "*.test")))
+#: The node's real-time factor in every rostest (its launch arg real_time_factor). CHOSEN:
+#: fast, yet the same on any host. The clients' bounds are in sim time (a result within
+#: 5 s, a cancel before a 7 s close ends) and what they wait for takes wall time (a
+#: connection, a callback in a client busy with joint_states and /clock); unpaced, sim
+#: time ran 70-100x on session 15's host, twice sessions 4-14's, and a 5 s bound was
+#: 50 ms of wall time: driver_contract's test_10 and the divergence test failed in clean
+#: clones there. At 20x, about what those sessions' host reached unpaced (the lift
+#: through ROS at 17-32x, bench_ros.py), 5 s of sim is 250 ms.
+PACE = 20.0
 
 
 def test_there_are_rostests():
@@ -18,7 +27,8 @@ def test_there_are_rostests():
 
 @pytest.mark.parametrize("launch", TESTS)
 def test_rostest(launch):
-    proc = subprocess.run(["rostest", "sake_sim", launch], env=ros_env(), cwd=ROOT,
+    proc = subprocess.run(["rostest", "sake_sim", launch, "real_time_factor:=%g" % PACE],
+                          env=ros_env(), cwd=ROOT,
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=400)
     out = proc.stdout

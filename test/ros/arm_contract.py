@@ -138,10 +138,13 @@ class ArmContract(unittest.TestCase):
     def test_6_a_new_goal_preempts_the_running_one(self):
         q0 = self.arm_q()
         first = self.goal([(4.0, self.moved(q0, 0, 0.4))])
-        self.arm.send_goal(first)
-        rospy.sleep(1.0)
+        # connected before the first goal: a client's connections take wall time, in
+        # which an unpaced arm on a fast host could finish the first goal
         second_client = actionlib.SimpleActionClient(ACTION, FollowJointTrajectoryAction)
         self.assertTrue(second_client.wait_for_server(rospy.Duration(10)))
+        self.arm.send_goal(first)
+        rospy.sleep(1.0)
+        wait_until_active(self.arm)
         second_client.send_goal(self.goal([(1.5, q0)]))
         self.assertTrue(self.arm.wait_for_result(rospy.Duration(10)))
         self.assertEqual(self.arm.get_state(), GoalStatus.PREEMPTED)
@@ -174,11 +177,12 @@ class ArmContract(unittest.TestCase):
 
     def test_9_reset_world_aborts_the_trajectory_and_takes_the_arm_home(self):
         q0 = self.arm_q()
+        rospy.wait_for_service("/ezgripper/reset_world", timeout=30)  # before the goal,
+        reset = rospy.ServiceProxy("/ezgripper/reset_world", Empty)  # as in test_6
         self.arm.send_goal(self.goal([(4.0, self.moved(q0, 0, 0.4))]))
         rospy.sleep(1.0)
         wait_until_active(self.arm)
-        rospy.wait_for_service("/ezgripper/reset_world", timeout=30)
-        rospy.ServiceProxy("/ezgripper/reset_world", Empty)()
+        reset()
         self.assertTrue(self.arm.wait_for_result(rospy.Duration(10)))
         self.assertEqual(self.arm.get_state(), GoalStatus.ABORTED)
         self.assertIn("reset_world", self.arm.get_result().error_string)

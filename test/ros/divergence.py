@@ -21,7 +21,7 @@ class Divergence(unittest.TestCase):
         joints = JointWatcher()
         joints.wait()
         rospy.wait_for_service("/test/throw_object", timeout=60)
-        throw = rospy.ServiceProxy("/test/throw_object", Empty, persistent=True)
+        throw = rospy.ServiceProxy("/test/throw_object", Empty)
         clock = []
         rospy.Subscriber("/clock", Clock, lambda m: clock.append(m.clock), queue_size=1)
         while not clock:

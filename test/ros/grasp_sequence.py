@@ -73,11 +73,12 @@ class GraspSequence(unittest.TestCase):
         the can back where the scene put it, the clock running on; the node serves on."""
         self.lift.publish(Float64(0.05))
         wait_for_joint(self.joints, LIFT_JOINT, lambda z: abs(z - 0.05) < 0.002)
+        rospy.wait_for_service(RESET, timeout=30)  # before the goal, which an unpaced
+        reset = rospy.ServiceProxy(RESET, Empty)  # node runs on while a client connects
         self.client.send_goal(GripperCommandGoal(command=GripperCommand(0.0, 10.0)))
         wait_until_active(self.client)
         t0 = rospy.get_time()
-        rospy.wait_for_service(RESET, timeout=30)
-        rospy.ServiceProxy(RESET, Empty)()
+        reset()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
         self.assertIn("reset_world", self.client.get_goal_status_text())
