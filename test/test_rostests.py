@@ -2,6 +2,7 @@
 import glob
 import os
 import subprocess
+import xml.etree.ElementTree as ET
 
 import pytest
 
@@ -10,7 +11,8 @@ from rosenv import ROOT, ros_env
 pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
 
 TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "*.test")))
-#: The node's real-time factor in every rostest (its launch arg real_time_factor). CHOSEN:
+#: The node's real-time factor in every rostest (each .test's real_time_factor default,
+#: checked below; catkin's run_tests runs them without arguments). CHOSEN:
 #: fast, yet the same on any host. The clients' bounds are in sim time (a result within
 #: 5 s, a cancel before a 7 s close ends) and what they wait for takes wall time (a
 #: connection, a callback in a client busy with joint_states and /clock); unpaced, sim
@@ -26,9 +28,17 @@ def test_there_are_rostests():
 
 
 @pytest.mark.parametrize("launch", TESTS)
+def test_every_rostest_paces_the_node_at_the_tests_pace(launch):
+    root = ET.parse(os.path.join(ROOT, "test", launch)).getroot()
+    pace = {a.get("name"): a.get("default") for a in root.findall("arg")}.get("real_time_factor")
+    assert pace is not None and float(pace) == PACE, (launch, pace)
+    used = [e for e in root.iter() if e.get("name") == "real_time_factor" and e.get("value")]
+    assert [e.get("value") for e in used] == ["$(arg real_time_factor)"], launch
+
+
+@pytest.mark.parametrize("launch", TESTS)
 def test_rostest(launch):
-    proc = subprocess.run(["rostest", "sake_sim", launch, "real_time_factor:=%g" % PACE],
-                          env=ros_env(), cwd=ROOT,
+    proc = subprocess.run(["rostest", "sake_sim", launch], env=ros_env(), cwd=ROOT,
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=400)
     out = proc.stdout
