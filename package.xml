@@ -25,11 +25,11 @@
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- pybullet, dartpy and trimesh (CoACD to regenerate the collision pieces) come from PyPI (pinned in requirements.txt, see README). -->
 
   <test_depend>rostest</test_depend>
-  <test_depend>tf2_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

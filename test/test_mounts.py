@@ -47,6 +47,24 @@ def test_the_backend_drives_the_mount_joints_its_model_declares(engine):
         b.close()
 
 
+@pytest.mark.parametrize("mount, root", (("lift", "left_ezgripper_mount"),
+                                         ("iiwa", iiwa.LINKS[0])))
+def test_the_backend_says_where_its_models_root_stands_in_the_world(engine, mount, root):
+    """(The node's world -> root transform on /tf_static.) It is the engine's own pose
+    of that link: where the mount placed the model, upright."""
+    b, _ = make(engine, mount, "soup_can")
+    try:
+        assert b.root_link == root
+        expected = (0.0, 0.0, scene_for("soup_can").mount_height) if mount == "lift" \
+            else iiwa.BASE_POSITION
+        assert b.root_position == pytest.approx(expected, abs=1e-12)
+        position, orientation = b.link_pose(root)
+        assert position == pytest.approx(b.root_position, abs=1e-9)
+        assert orientation == pytest.approx((0.0, 0.0, 0.0, 1.0), abs=1e-9)
+    finally:
+        b.close()
+
+
 def test_the_mount_joints_are_read_from_the_urdf_not_from_a_list():
     root = ET.parse(build_urdf.sim_urdf("boxes", "gantry")).getroot()
     movable = [j.get("name") for j in root.findall("joint") if j.get("type") != "fixed"]

@@ -14,7 +14,8 @@ from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from rostest_helpers import JointWatcher, action_client, wait_until_active
+from rostest_helpers import JointWatcher, action_client, static_transforms, wait_until_active
+from sake_sim.mounts import iiwa
 
 ACTION = "/iiwa/PositionJointInterface_trajectory_controller/follow_joint_trajectory"
 STATE = "/iiwa/PositionJointInterface_trajectory_controller/state"
@@ -75,9 +76,13 @@ class ArmContract(unittest.TestCase):
                 "/tf", TFMessage, 30).transforms}
         self.assertTrue({"iiwa_link_%d" % i for i in range(1, 8)} <= moving, moving)
         self.assertIn("left_ezgripper_finger_L1_1", moving)
-        static = {t.child_frame_id for t in rospy.wait_for_message(
-            "/tf_static", TFMessage, 30).transforms}
-        self.assertTrue({"iiwa_link_ee", "left_ezgripper_palm_link"} <= static, static)
+        static = static_transforms(("iiwa_link_ee", "left_ezgripper_palm_link", "iiwa_link_0"))
+        base = static["iiwa_link_0"]  # the arm's base in the world of the objects' poses
+        self.assertEqual(base.header.frame_id, "world")
+        p = base.transform.translation
+        for a, b in zip((p.x, p.y, p.z), iiwa.BASE_POSITION):
+            self.assertAlmostEqual(a, b, places=9)
+        self.assertEqual(base.transform.rotation.w, 1.0)
         state = rospy.wait_for_message(STATE, JointTrajectoryControllerState, 30)
         self.assertEqual(list(state.joint_names), JOINTS)
         self.assertEqual(len(state.actual.positions), 7)

@@ -11,8 +11,9 @@ from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty
 
-from rostest_helpers import (ACTION, JointWatcher, action_client, connected, wait_for_joint,
-                             wait_until_active)
+from rostest_helpers import (ACTION, JointWatcher, action_client, connected, static_transforms,
+                             wait_for_joint, wait_until_active)
+from sake_sim.scenes.objects import scene_for
 
 LIFT_JOINT = "left_ezgripper_lift"
 RESET = "/ezgripper/reset_world"  # the node's ~reset_world (sim.launch names it ezgripper)
@@ -94,6 +95,18 @@ class GraspSequence(unittest.TestCase):
             self.assertAlmostEqual(a, b, delta=0.002)
         state, _ = self.send(100.0, 100.0)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
+
+
+    def test_the_world_frame_holds_the_lift_where_the_scene_stands_it(self):
+        """tf's world -> the model's root (the node's /tf_static): the frame of the objects'
+        poses meets the robot's, the lift's base over the origin at the scene's mount
+        height."""
+        root = static_transforms(("left_ezgripper_mount",))["left_ezgripper_mount"]
+        self.assertEqual(root.header.frame_id, "world")
+        p = root.transform.translation
+        self.assertEqual((p.x, p.y), (0.0, 0.0))
+        self.assertAlmostEqual(p.z, scene_for("soup_can").mount_height, places=9)
+        self.assertGreater(p.z, self.pose.z)  # above the can's centre (its pose, world)
 
 
 if __name__ == "__main__":

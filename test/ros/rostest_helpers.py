@@ -7,6 +7,7 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import GripperCommand, GripperCommandAction, GripperCommandGoal
 from sensor_msgs.msg import JointState
+from tf2_msgs.msg import TFMessage
 
 #: The simulated gripper's action (interface A, one gripper named main).
 ACTION = "/ezgripper/main"
@@ -112,3 +113,22 @@ def wait_until_active(client, timeout=10.0):
             raise AssertionError("goal not active after %.0f s: state %d"
                                  % (timeout, client.get_state()))
         time.sleep(0.002)
+
+
+def static_transforms(children, timeout=30.0):
+    """The /tf_static transforms by child frame, once every frame in ``children`` is among
+    them (wall-clock ``timeout``). Each publisher of /tf_static latches its own message
+    (robot_state_publisher's, the node's world -> root), so one message is not all."""
+    got = {}
+    sub = rospy.Subscriber("/tf_static", TFMessage,
+                           lambda m: got.update({t.child_frame_id: t for t in m.transforms}))
+    end = time.monotonic() + timeout
+    try:
+        while not set(children) <= set(got):
+            if time.monotonic() > end:
+                raise AssertionError("no static transforms of %s in %s"
+                                     % (sorted(set(children) - set(got)), sorted(got)))
+            time.sleep(0.01)
+    finally:
+        sub.unregister()
+    return dict(got)

@@ -85,6 +85,10 @@ class Backend(abc.ABC):
         self.mount_joints = build_urdf.mount_joints(self.urdf_path)
         #: The mount joints' positions after reset (place_mount).
         self.mount_home = (0.0,) * len(self.mount_joints)
+        #: The model's root link and where it stands in the world (x, y, z, m; upright),
+        #: set by place_mount: the world -> root transform a ROS client's tf needs.
+        self.root_link = build_urdf.root_link(self.urdf_path)
+        self.root_position = None
         #: Wall seconds spent inside the engine's own step calls (pybullet.stepSimulation,
         #: dartpy's World.step) since the backend was made: with the sim time, the most
         #: any stack on this engine could reach here (bench_engines' "ceiling").
@@ -95,6 +99,7 @@ class Backend(abc.ABC):
         """Where the model's root stands in the world for ``scene`` (x, y, z), m; sets
         mount_home (the engines call it in load)."""
         root, self.mount_home = mounts.placement(self.mount, scene, self.urdf_path)
+        self.root_position = tuple(root)
         return root
 
     @abc.abstractmethod

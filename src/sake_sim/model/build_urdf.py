@@ -52,6 +52,17 @@ def description_urdf(model=DEFAULT_MODEL, mount=DEFAULT_MOUNT):
     return _path(_stem(mount), "boxes" if model == "boxes" else "mesh", "_description")
 
 
+def root_link(path):
+    """A URDF's root link (the one link that is no joint's child): the frame the model
+    stands on in the world (Backend.root_position; the node's world -> root transform)."""
+    tree = ET.parse(path).getroot()
+    children = {j.find("child").get("link") for j in tree.findall("joint")}
+    roots = [l.get("name") for l in tree.findall("link") if l.get("name") not in children]
+    if len(roots) != 1:
+        raise ValueError("%s has %d root links" % (path, len(roots)))
+    return roots[0]
+
+
 def mount_joints(path):
     """The mount joints a URDF declares: its movable joints that are not finger joints,
     in the file's order."""

@@ -13,8 +13,7 @@ motion and the gripper's load need, by inverse dynamics).
 
 Engine-free; the backends call it once per control period.
 """
-import xml.etree.ElementTree as ET
-
+from sake_sim.model import build_urdf
 from sake_sim.mounts import kinematics
 
 #: Commanded joint speeds below this count as at rest, rad/s. CHOSEN: such a joint
@@ -24,23 +23,13 @@ from sake_sim.mounts import kinematics
 STILL = 1e-9
 
 
-def root_link(urdf_path):
-    """The URDF's root link (the one link that is no joint's child)."""
-    tree = ET.parse(urdf_path).getroot()
-    children = {j.find("child").get("link") for j in tree.findall("joint")}
-    roots = [l.get("name") for l in tree.findall("link") if l.get("name") not in children]
-    if len(roots) != 1:
-        raise ValueError("%s has %d root links" % (urdf_path, len(roots)))
-    return roots[0]
-
-
 class PrescribedArm:
     """The arm's joint state, advanced by its commanded velocities, and its links'
     world poses (the base upright at ``base_position``), over the chain from the
     URDF's root to ``tip_link``."""
 
     def __init__(self, urdf_path, tip_link, base_position):
-        root = root_link(urdf_path)
+        root = build_urdf.root_link(urdf_path)
         self.kinematics = kinematics.for_urdf(urdf_path, root, tip_link)
         self.root_link, self.tip_link = root, tip_link
         self.base_position = tuple(base_position)

@@ -31,10 +31,11 @@ import actionlib
 import rospy
 from control_msgs.msg import GripperCommandAction
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point
+from geometry_msgs.msg import Point, TransformStamped
 from sensor_msgs.msg import Range
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty, EmptyResponse
+from tf2_msgs.msg import TFMessage
 
 from sake_sim import backends
 from sake_sim.gripper import command as C
@@ -59,6 +60,9 @@ FEEDBACK_PERIOD = 0.05  # s of sim time between interface B feedback messages. C
 #: about as much as a physics step, so /clock at every 1 ms step would cap the node.
 CLOCK_RATE = 100.0
 INTERFACES = ("driver", "noetic")
+#: The frame of the objects' poses, and the parent of the model's root in tf: REP 105's
+#: world frame (the engines' world: z up, the floor at z 0).
+WORLD_FRAME = "world"
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulator's own figures (diagnostic_msgs/DiagnosticStatus, at DIAGNOSTICS_PERIOD of
 #: sim time), as Gazebo's /gazebo/performance_metrics: the real-time factor, and the
@@ -81,6 +85,16 @@ FUTURE_STAMP_TOLERANCE = 1.0
 #: costs ~55 us here, the kernel's timer slack on a zero sleep: 5 % of a period.)
 SWITCH_INTERVAL = 0.0005
 
+
+
+def root_transform(backend, stamp):
+    """The model's root link in WORLD_FRAME (upright where the mount stands it)."""
+    t = TransformStamped()
+    t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, WORLD_FRAME, backend.root_link
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = (
+        backend.root_position)
+    t.transform.rotation.w = 1.0
+    return t
 
 class GoalGuard:
     """Two hooks on actionlib's ActionServer (the SimpleActionServer's lower half).
@@ -367,13 +381,23 @@ class SimNode:
                 self._object_channels.append(len(channels))
                 channels.append(relay.Channel(
                     "pose", rospy.resolve_name("%s/objects/%s" % (ep.base, name)),
-                    frame="world"))
+                    frame=WORLD_FRAME))
         self._arm_channels = []
         for arm in self.arms:
             self._arm_channels.append(len(channels))
             channels.append(relay.Channel("controller", rospy.resolve_name(arm_ros.STATE_TOPIC),
                                           names=iiwa.JOINTS))
         self.relay = relay.Relay(channels, rospy.get_name())
+        # The model's root in the world on /tf_static (latched, as tf2_ros's static
+        # broadcaster sends it; robot_state_publisher gives the links below the root), so
+        # that the objects' poses and the robot's frames meet in one tf tree. One gripper
+        # only: several have prefixed joint names, and robot_description describes one.
+        self.world_tf = None
+        if not self.several:
+            backend = self.endpoints[0].gripper.backend
+            self.world_tf = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+            self.world_tf.publish(TFMessage([root_transform(backend, rospy.Time.from_sec(
+                self.sim.time))]))
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
