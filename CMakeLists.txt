@@ -16,7 +16,7 @@ install(DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}/con
 
 catkin_install_python(PROGRAMS nodes/ezgripper_sim nodes/compare_engines nodes/pick_place
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch urdf control_msgs_defs
+install(DIRECTORY launch rviz urdf control_msgs_defs
         DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

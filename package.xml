@@ -26,6 +26,8 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- pybullet, dartpy and trimesh (CoACD to regenerate the collision pieces) come from PyPI (pinned in requirements.txt, see README). -->

@@ -6,6 +6,7 @@
   <arg name="scene" default="$(find sake_sim)/launch/pick_place.yaml"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
   <arg name="gui" default="false"/>
+  <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display)"/>
   <arg name="run_pick_place" default="true" doc="start the pick_place client"/>
   <include file="$(find sake_sim)/launch/sim.launch">
     <arg name="engine" value="$(arg engine)"/>
@@ -14,6 +15,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="calibrate_on_start" value="false"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
   <node if="$(arg run_pick_place)" name="pick_place" pkg="sake_sim" type="pick_place"
         output="screen">

@@ -13,6 +13,7 @@
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>
   <arg name="calibration_duration" default="4.0" doc="seconds of the calibration close (the real driver: about 4)"/>
   <arg name="robot_state_publisher" default="true"/>
+  <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display; rviz/gripper.rviz, or rviz/arm.rviz on the arm)"/>
   <arg name="robot_ns" default="ezgripper_single_mount" doc="interface B only"/>
   <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
 
@@ -65,4 +66,7 @@
 
   <node if="$(arg robot_state_publisher)" name="robot_state_publisher" pkg="robot_state_publisher"
         type="robot_state_publisher"/>
+  <arg name="_rviz_view" value="$(eval 'arm' if arg('mount') == 'iiwa' else 'gripper')"/>
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz"
+        args="-d $(find sake_sim)/rviz/$(arg _rviz_view).rviz"/>
 </launch>

@@ -42,6 +42,20 @@ def test_a_slot_reads_back_what_was_written_and_only_the_channels_present():
         ring.close()
 
 
+def test_a_tf_channel_is_one_transform_per_name_from_its_frame():
+    import rospy
+    c = R.Channel("tf", "/tf", names=["can", "box"], frame="world")
+    assert c.size == 14
+    msg = R._message(c, rospy.Time(3, 0), [1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0,
+                                            4.0, 5.0, 6.0, 0.5, 0.5, 0.5, 0.5])
+    assert [t.child_frame_id for t in msg.transforms] == ["can", "box"]
+    assert all(t.header.frame_id == "world" and t.header.stamp == rospy.Time(3, 0)
+               for t in msg.transforms)
+    box = msg.transforms[1].transform
+    assert (box.translation.x, box.translation.y, box.translation.z) == (4.0, 5.0, 6.0)
+    assert (box.rotation.x, box.rotation.y, box.rotation.z, box.rotation.w) == (0.5,) * 4
+
+
 def test_an_unknown_channel_kind_or_a_wrong_count_of_values_is_refused():
     with pytest.raises(ValueError):
         R.Channel("twist", "/x")

@@ -124,6 +124,8 @@ def _write(tmp_path, text, name="scene.yaml"):
     ("table: {size: [0.4, 0.6, 0.2], position: [0, .nan]}\nobjects: []\n",
      "table: position must be [x, y]"),
     ("table: {size: [0.4, 0.6, 0.2], legs: 4}\nobjects: []\n", "table: unknown key(s) legs"),
+    ("objects:\n  - object: soup_can\n    name: markers\n", "objects[0]: name 'markers' is taken"),
+    ("objects:\n  - object: soup_can\n    name: world\n", "name 'world' is taken"),
 ])
 def test_a_bad_scene_file_is_a_clear_error(tmp_path, text, message):
     with pytest.raises(ValueError) as e:

@@ -1,7 +1,5 @@
 """Issue 13 on the simulation core (real engines): overlapping calibrations, divergence
 recovery, reset_world, the lift's floor and stall."""
-import math
-import threading
 
 import pytest
 

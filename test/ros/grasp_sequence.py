@@ -10,6 +10,8 @@ from control_msgs.msg import GripperCommand, GripperCommandGoal
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
 from rostest_helpers import (ACTION, JointWatcher, action_client, connected, static_transforms,
                              wait_for_joint, wait_until_active)
@@ -107,6 +109,22 @@ class GraspSequence(unittest.TestCase):
         self.assertEqual((p.x, p.y), (0.0, 0.0))
         self.assertAlmostEqual(p.z, scene_for("soup_can").mount_height, places=9)
         self.assertGreater(p.z, self.pose.z)  # above the can's centre (its pose, world)
+        # the can's own frame on /tf, where its pose topic puts it (the same period's
+        # numbers through the relay), and its marker for RViz in that frame
+        pose = rospy.wait_for_message(ACTION + "/objects/soup_can", PoseStamped, 10)
+        can = None
+        while can is None or can.header.stamp < pose.header.stamp:
+            msg = rospy.wait_for_message("/tf", TFMessage, 10)
+            can = next((t for t in msg.transforms if t.child_frame_id == "soup_can"), can)
+        if can.header.stamp == pose.header.stamp:
+            self.assertEqual(can.header.frame_id, "world")
+            self.assertEqual(can.transform.translation.z, pose.pose.position.z)
+        self.assertAlmostEqual(can.transform.translation.z, pose.pose.position.z, delta=1e-3)
+        markers = rospy.wait_for_message(ACTION + "/objects/markers", MarkerArray, 10)
+        marker = [m for m in markers.markers if m.header.frame_id == "soup_can"]
+        self.assertEqual(len(marker), 1)
+        self.assertEqual(marker[0].type, marker[0].CYLINDER)
+        self.assertTrue(marker[0].frame_locked)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ import abc
 import math
 
 from sake_sim.gripper import params as P
-from sake_sim.gripper.springs import spring_torque  # noqa: F401 (the engines' springs)
 from sake_sim.model import build_urdf, geometry, sensors
 from sake_sim.model.names import ALL_SENSORS, SENSORS
 from sake_sim import mounts

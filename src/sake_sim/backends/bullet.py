@@ -64,7 +64,8 @@ import pybullet
 import pybullet_data
 from pybullet_utils import bullet_client
 
-from sake_sim.backends.base import Backend, Contact, spring_torque, wrench_about
+from sake_sim.backends.base import Backend, Contact, wrench_about
+from sake_sim.gripper.springs import spring_torque
 from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.arm import MATERIALS
@@ -178,7 +179,7 @@ class BulletBackend(Backend):
             t = scene.table
             table = p.createMultiBody(0, p.createCollisionShape(
                 p.GEOM_BOX, halfExtents=[0.5 * v for v in t.size]), p.createVisualShape(
-                p.GEOM_BOX, halfExtents=[0.5 * v for v in t.size], rgbaColor=(0.6, 0.45, 0.3, 1)),
+                p.GEOM_BOX, halfExtents=[0.5 * v for v in t.size], rgbaColor=t.rgba),
                 basePosition=t.centre)
             p.changeDynamics(table, -1, lateralFriction=P.FLOOR_FRICTION)
             self._surfaces.append(table)

@@ -16,7 +16,7 @@ from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
-from sake_sim.scenes.objects import PALM_DEPTH, YCB, ObjectSpec, Scene, scene_for
+from sake_sim.scenes.objects import PALM_DEPTH, ObjectSpec, Scene, scene_for
 
 #: A joint slower than this is still, rad/s (issue 12's "still").
 STILL_SPEED = 0.02

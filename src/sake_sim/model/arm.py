@@ -18,7 +18,6 @@ changed, each for a reason:
   moving body in Bullet can only be convex and DART's detectors are fastest on few
   vertices.
 """
-import io
 import os
 import xml.etree.ElementTree as ET
 

@@ -36,6 +36,7 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
 from sake_sim import backends
 from sake_sim.gripper import command as C
@@ -47,7 +48,7 @@ from sake_sim.mounts import iiwa
 from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer
 from sake_sim.ros import arm as arm_ros
-from sake_sim.ros import interface, publishing, relay
+from sake_sim.ros import interface, publishing, relay, visuals
 from sake_sim.ros.status import StatusTicker
 from sake_sim.scenes import objects
 from sake_sim.simulation import Simulation
@@ -382,6 +383,13 @@ class SimNode:
                 channels.append(relay.Channel(
                     "pose", rospy.resolve_name("%s/objects/%s" % (ep.base, name)),
                     frame=WORLD_FRAME))
+        # Each object's frame in tf too (world -> <object name>), where one tf tree holds
+        # them and the robot (one gripper: the world -> root transform below).
+        self._objects_tf_channel = None
+        if not self.several and self.endpoints[0].objects:
+            self._objects_tf_channel = len(channels)
+            channels.append(relay.Channel("tf", "/tf", names=self.endpoints[0].objects,
+                                          frame=WORLD_FRAME))
         self._arm_channels = []
         for arm in self.arms:
             self._arm_channels.append(len(channels))
@@ -396,8 +404,12 @@ class SimNode:
         if not self.several:
             backend = self.endpoints[0].gripper.backend
             self.world_tf = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
-            self.world_tf.publish(TFMessage([root_transform(backend, rospy.Time.from_sec(
-                self.sim.time))]))
+            start = rospy.Time.from_sec(self.sim.time)
+            self.world_tf.publish(TFMessage([root_transform(backend, start)]))
+            # the objects and the table for RViz, in the objects' frames (ros/visuals.py)
+            self.markers = rospy.Publisher("%s/objects/markers" % self.endpoints[0].base,
+                                           MarkerArray, queue_size=1, latch=True)
+            self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
@@ -564,6 +576,9 @@ class SimNode:
             for name in ep.objects:
                 xyz, quat = poses[name]
                 present[next(objects)] = tuple(xyz) + tuple(quat)
+            if self._objects_tf_channel is not None:
+                present[self._objects_tf_channel] = [v for name in ep.objects
+                                                     for part in poses[name] for v in part]
             if self.interface == "noetic":
                 present[self._joint_channels[g.name]] = interface.noetic_joint_positions(
                     C.tendon_closure(q))

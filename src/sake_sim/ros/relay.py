@@ -34,9 +34,10 @@ import time
 from multiprocessing import shared_memory
 
 from control_msgs.msg import JointTrajectoryControllerState
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectoryPoint
 
 from sake_sim.ros import publishing
@@ -82,10 +83,12 @@ class Channel:
       ("position", "velocity", "effort", each len(names) doubles);
     * ``pose``: geometry_msgs/PoseStamped in ``frame``: position, quaternion (x, y, z, w);
     * ``controller``: control_msgs/JointTrajectoryControllerState of ``names``:
-      desired positions and velocities, then actual ones (errors are the relay's).
+      desired positions and velocities, then actual ones (errors are the relay's);
+    * ``tf``: tf2_msgs/TFMessage, one transform from ``frame`` to each of ``names``:
+      position and quaternion (x, y, z, w) of each, in turn.
     """
 
-    KINDS = ("clock", "joints", "pose", "controller")
+    KINDS = ("clock", "joints", "pose", "controller", "tf")
 
     def __init__(self, kind, topic, names=(), fields=("position", "velocity", "effort"),
                  frame=""):
@@ -95,7 +98,7 @@ class Channel:
             kind, topic, list(names), list(fields), frame)
         #: The doubles it takes in a slot.
         self.size = {"clock": 0, "joints": len(self.fields) * len(self.names), "pose": 7,
-                     "controller": 4 * len(self.names)}[kind]
+                     "controller": 4 * len(self.names), "tf": 7 * len(self.names)}[kind]
 
     def spec(self):
         return dict(kind=self.kind, topic=self.topic, names=self.names, fields=self.fields,
@@ -237,7 +240,7 @@ class Relay:
 
 
 _TYPES = {"clock": Clock, "joints": JointState, "pose": PoseStamped,
-          "controller": JointTrajectoryControllerState}
+          "controller": JointTrajectoryControllerState, "tf": TFMessage}
 
 
 def _publishers(channels):
@@ -258,6 +261,15 @@ def _message(c, stamp, v):
         msg.header.frame_id = c.frame
         p, o = msg.pose.position, msg.pose.orientation
         p.x, p.y, p.z, o.x, o.y, o.z, o.w = v
+    elif c.kind == "tf":
+        msg = TFMessage()
+        for k, child in enumerate(c.names):
+            t = TransformStamped()
+            t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, c.frame, child
+            p, o = t.transform.translation, t.transform.rotation
+            p.x, p.y, p.z, o.x, o.y, o.z, o.w = v[7 * k:7 * k + 7]
+            msg.transforms.append(t)
+        return msg  # (no header of its own)
     else:
         n = len(c.names)
         dq, dv, q, qd = (v[k * n:(k + 1) * n] for k in range(4))

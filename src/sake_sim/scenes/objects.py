@@ -183,6 +183,8 @@ class Table:
     (x, y) m. The engines make it a static body beside the floor."""
 
     __slots__ = ("size", "position")
+    #: How pictures and RViz draw it (wood). CHOSEN.
+    rgba = (0.6, 0.45, 0.3, 1.0)
 
     def __init__(self, size, position=(0.0, 0.0)):
         self.size, self.position = tuple(size), tuple(position)

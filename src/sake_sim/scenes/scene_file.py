@@ -12,6 +12,9 @@ from sake_sim.scenes.objects import Scene, Table, check_clearance, object_spec
 _SCENE_KEYS = {"objects", "palm_clearance", "table"}
 _TABLE_KEYS = {"size", "position"}
 _OBJECT_KEYS = {"object", "name", "position", "yaw"}
+#: Names an object cannot have: the node's tf frame of the world and its markers' topic
+#: (an object's name is its tf frame and the last part of its pose topic).
+RESERVED_NAMES = {"world", "markers"}
 
 
 def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
@@ -94,6 +97,9 @@ def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
             if "name" in e:
                 fail("%s: name %r is used twice" % (where, name))
             name = "%s_%d" % (spec.name, i)
+        if name in RESERVED_NAMES:
+            fail("%s: name %r is taken (the world's tf frame and the markers' topic: %s); "
+                 "give the object a 'name'" % (where, name, ", ".join(sorted(RESERVED_NAMES))))
         specs.append(spec.renamed(name))
         poses.append((float(pos[0]), float(pos[1]), float(yaw)))
     return Scene(specs, position_noise, palm_clearance=float(clearance), poses=poses,
