@@ -17,7 +17,11 @@ episode (from /proc, between the client's start and its result) and how many of
 the machine's cores were busy on average: unpaced, the node's physics thread
 keeps one core busy, and the rest of the graph shares the others.
 
-    python bench/bench_pick_place.py [--runs 3]
+    python bench/bench_pick_place.py [--runs 3] [--also robot_state_publisher:=false]
+
+``--also ARG`` alternates each run with one of the launch given ARG, side by side
+(a row each): the runs of the two alternate, so that the host's drift over minutes
+falls on both.
 """
 import argparse
 import ast
@@ -72,7 +76,7 @@ def graph(launch_pid, client_pid):
     return names
 
 
-def run(engine):
+def run(engine, launch_args=()):
     import socket
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -81,7 +85,7 @@ def run(engine):
                ROS_HOME=tempfile.mkdtemp(prefix="sake_bench_"))
     proc = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "pick_place.launch",
                              "engine:=%s" % engine, "real_time_factor:=0",
-                             "run_pick_place:=false"], env=env, stdout=subprocess.DEVNULL,
+                             "run_pick_place:=false"] + list(launch_args), env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     try:
         client = subprocess.Popen([sys.executable, __file__, "--client"], env=env,
@@ -165,23 +169,30 @@ def main():
         return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--also", metavar="ARG", help="a launch argument (name:=value) to "
+                    "alternate with the plain launch, run by run")
     args = ap.parse_args()
+    variants = [("", ())] + ([(", " + args.also, (args.also,))] if args.also else [])
     print("| engine | episode, sim (s) | wall (s) | unpaced (x real time) | the engine's ceiling "
           "(x real time) | the stack's share | can from target (mm) | tilt (deg) "
           "| fingers after the open (rad, largest) |")
     print("|---|---|---|---|---|---|---|---|---|")
     cpu = {}
     for engine in backends.ENGINES:
-        rs = [run(engine) for _ in range(args.runs)]
-        med = {k: statistics.median(r[k] for r in rs) for k in rs[0] if k != "cpu"}
-        if any(r["ceiling"] is None for r in rs):
-            raise RuntimeError("the node published no ~performance figures")
-        share = statistics.median(1.0 - r["rtf"] / r["ceiling"] for r in rs)
-        print("| %s | %.1f | %.2f | %.1f (%s) | %.1f | %.0f %% | %.1f | %.2f | %.3f |" % (
-            engine, med["sim"], med["wall"], med["rtf"],
-            ", ".join("%.1f" % r["rtf"] for r in rs), med["ceiling"], 100 * share,
-            1000 * med["miss"], med["tilt"], med["fingers"]))
-        cpu[engine] = rs
+        runs = {label: [] for label, _ in variants}
+        for _ in range(args.runs):
+            for label, extra in variants:
+                runs[label].append(run(engine, extra))
+        for label, rs in runs.items():
+            med = {k: statistics.median(r[k] for r in rs) for k in rs[0] if k != "cpu"}
+            if any(r["ceiling"] is None for r in rs):
+                raise RuntimeError("the node published no ~performance figures")
+            share = statistics.median(1.0 - r["rtf"] / r["ceiling"] for r in rs)
+            print("| %s%s | %.1f | %.2f | %.1f (%s) | %.1f | %.0f %% | %.1f | %.2f | %.3f |" % (
+                engine, label, med["sim"], med["wall"], med["rtf"],
+                ", ".join("%.1f" % r["rtf"] for r in rs), med["ceiling"], 100 * share,
+                1000 * med["miss"], med["tilt"], med["fingers"]))
+            cpu[engine + label] = rs
     names = PROCESSES + (RELAY, "client")
     print()
     print("| engine | %s | all | cores busy |" % " | ".join(names))

@@ -8,6 +8,7 @@
   <arg name="gui" default="false"/>
   <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display)"/>
   <arg name="run_pick_place" default="true" doc="start the pick_place client"/>
+  <arg name="robot_state_publisher" default="true"/>
   <include file="$(find sake_sim)/launch/sim.launch">
     <arg name="engine" value="$(arg engine)"/>
     <arg name="mount" value="iiwa"/>
@@ -16,6 +17,7 @@
     <arg name="gui" value="$(arg gui)"/>
     <arg name="calibrate_on_start" value="false"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="robot_state_publisher" value="$(arg robot_state_publisher)"/>
   </include>
   <node if="$(arg run_pick_place)" name="pick_place" pkg="sake_sim" type="pick_place"
         output="screen">

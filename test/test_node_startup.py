@@ -170,3 +170,14 @@ def test_the_gantry_through_the_launch_file_moves_the_palm_sideways():
     assert "DESC True" in out, out[-2000:]
     assert "AT 0.100 0.050 0.020" in out, out[-2000:]
     assert "palm target (nan, 0.0, 0.0) ignored" in log, log[-3000:]
+
+
+@pytest.mark.parametrize("launch", ("sim.launch", "pick_place.launch"))
+def test_robot_state_publisher_starts_unless_told_not_to(launch):
+    def nodes(*args):
+        return subprocess.run(["roslaunch", "--nodes", "sake_sim", launch] + list(args),
+                              env=ros_env(), cwd=ROOT, capture_output=True, text=True,
+                              timeout=60, check=True).stdout.split()
+    assert "/robot_state_publisher" in nodes() and "/ezgripper" in nodes()
+    assert nodes("robot_state_publisher:=false") == [n for n in nodes()
+                                                     if n != "/robot_state_publisher"]
