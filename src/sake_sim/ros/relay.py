@@ -315,7 +315,9 @@ def main(argv=None):
                 stamp, present = ring.read(done + 1)
                 t = rospy.Time.from_sec(stamp)
                 for i, values in present.items():
-                    pubs[i].publish(_message(channels[i], t, values))
+                    pub = pubs[i]
+                    if pub.get_num_connections():  # no message built for no one
+                        pub.publish(_message(channels[i], t, values))
                 done += 1
                 ring._set(1, done)
     finally:
