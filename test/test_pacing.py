@@ -32,6 +32,16 @@ def test_a_real_time_factor_of_two_runs_twice_as_fast():
     assert w.t - 100.0 == pytest.approx(0.5)
 
 
+def test_after_a_restart_the_wall_time_before_it_is_not_made_up():
+    w = FakeWall()
+    p = Pacer(1.0, clock=w.clock, sleep=w.sleep)
+    p.after_step(0.001)
+    w.t += 5.0  # paused for 5 s of wall time at 1 ms of sim
+    p.restart(0.001)
+    w.t += 0.0004
+    assert p.after_step(0.002) == pytest.approx(0.0006)  # paced again, not 5 s behind
+
+
 def test_unpaced_never_sleeps():
     w = FakeWall()
     p = Pacer(0.0, clock=w.clock, sleep=w.sleep)

@@ -24,6 +24,11 @@ class Pacer:
         self._sim0 = sim_start
         self._warned_at = None
 
+    def restart(self, sim_time):
+        """Paces on from ``sim_time`` as from now: after a pause, the wall time it lasted
+        is not made up by running unpaced."""
+        self._wall0, self._sim0 = self._clock(), sim_time
+
     def after_step(self, sim_time):
         """Call after each step. Returns how far ahead (+, slept) or behind (-) it was, s."""
         if self.rate == 0.0:

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Grasp the soup can over ROS: close in torque mode, lift, hold, open; then the node's
-reset_world puts the scene back."""
+"""Grasp the soup can over ROS: close in torque mode, lift, hold, open; the node's
+pause_physics stops sim time with a goal waiting; then reset_world puts the scene back."""
+import time
 import unittest
 
 import rospy
 import rostest
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from control_msgs.msg import GripperCommand, GripperCommandGoal
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
@@ -19,6 +20,7 @@ from sake_sim.scenes.objects import scene_for
 
 LIFT_JOINT = "left_ezgripper_lift"
 RESET = "/ezgripper/reset_world"  # the node's ~reset_world (sim.launch names it ezgripper)
+PAUSE, UNPAUSE = "/ezgripper/pause_physics", "/ezgripper/unpause_physics"
 
 
 class GraspSequence(unittest.TestCase):
@@ -69,6 +71,42 @@ class GraspSequence(unittest.TestCase):
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         rospy.sleep(1.0)
         self.assertLess(self.pose.z - z0, 0.02)  # released: back on the floor
+
+    def test_pause_physics_stops_sim_time_and_the_goal_waits(self):
+        """After the grasp test: paused, sim time stands (at 20x half a wall second would
+        be 10 s of it), a close sent meanwhile waits, the servers' status goes on; unpaused,
+        the close runs and succeeds. Pausing or unpausing twice does nothing more; a
+        reset_world while paused acts and leaves the world paused."""
+        for name in (PAUSE, UNPAUSE):
+            rospy.wait_for_service(name, timeout=30)
+        pause, unpause = rospy.ServiceProxy(PAUSE, Empty), rospy.ServiceProxy(UNPAUSE, Empty)
+        pause()
+        pause()
+        time.sleep(0.3)  # wall time (rospy.sleep would wait for sim time): the last /clock in
+        t0 = rospy.get_time()
+        self.client.send_goal(GripperCommandGoal(command=GripperCommand(0.0, 100.0)))
+        status = rospy.wait_for_message(ACTION + "/status", GoalStatusArray, 5)  # wall s
+        time.sleep(0.5)
+        self.assertEqual(rospy.get_time(), t0)
+        self.assertEqual(rospy.wait_for_message(ACTION + "/status", GoalStatusArray, 5)
+                         .header.stamp, status.header.stamp)  # stamped at the standing time
+        self.assertIn(self.client.get_state(), (GoalStatus.PENDING, GoalStatus.ACTIVE))
+        unpause()
+        unpause()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20)))
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED)
+        self.assertGreater(rospy.get_time(), t0)
+        state, _ = self.send(100.0, 100.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        # reset_world acts while paused, and leaves the world paused
+        rospy.wait_for_service(RESET, timeout=30)
+        pause()
+        time.sleep(0.3)
+        t1 = rospy.get_time()
+        rospy.ServiceProxy(RESET, Empty)()
+        time.sleep(0.3)
+        self.assertEqual(rospy.get_time(), t1)
+        unpause()
 
     def test_reset_world_puts_the_scene_back(self):
         """After the grasp test: the palm 5 cm up, a slow close in flight; reset_world ends

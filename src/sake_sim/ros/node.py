@@ -85,6 +85,13 @@ FUTURE_STAMP_TOLERANCE = 1.0
 #: 10x unpaced control period. (A yield once a period did the same, but time.sleep(0)
 #: costs ~55 us here, the kernel's timer slack on a zero sleep: 5 % of a period.)
 SWITCH_INTERVAL = 0.0005
+#: While the physics is paused (~pause_physics), the action servers' status still goes
+#: out this often, s of wall time, so that clients connect (actionlib's wait_for_server
+#: waits for a status). CHOSEN: actionlib's default status rate, 5 Hz.
+PAUSED_STATUS_PERIOD = 0.2
+#: How long ~pause_physics waits for the physics thread to finish its period, wall s.
+#: CHOSEN: far above a period's wall time (under 10 ms; the mesh model's slowest ~30 ms).
+PAUSE_TIMEOUT = 5.0
 
 
 
@@ -412,6 +419,12 @@ class SimNode:
             self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
+        # ~pause_physics / ~unpause_physics, as Gazebo's: _running is cleared to pause,
+        # _paused is set by the physics thread once it has stopped between periods.
+        self._running, self._paused = threading.Event(), threading.Event()
+        self._running.set()
+        self.pause_srv = rospy.Service("~pause_physics", Empty, self.on_pause_physics)
+        self.unpause_srv = rospy.Service("~unpause_physics", Empty, self.on_unpause_physics)
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
         self.status = StatusTicker(self.sim.period)
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
@@ -429,6 +442,44 @@ class SimNode:
         rospy.loginfo("sake_sim: world reset to the scene's initial state at %.2f s",
                       self.sim.time)
         return EmptyResponse()
+
+    def on_pause_physics(self, _req):
+        """Stops the physics, and with it sim time, at the end of the period under way, as
+        Gazebo's /gazebo/pause_physics; returns once it has stopped. Everything that runs
+        in sim time waits (goals, the arm's trajectories, a calibration, the driver's
+        timeouts); goals are still taken, cancels and ~reset_world still act, and the
+        action servers' status goes on (PAUSED_STATUS_PERIOD). Pausing a paused world
+        does nothing."""
+        self._running.clear()
+        deadline = time.monotonic() + PAUSE_TIMEOUT
+        while not self._paused.wait(0.01):
+            if (not self.thread.is_alive() or self._stop.is_set()
+                    or self._running.is_set()):
+                break  # no physics thread to stop (not started yet, or shut down), or
+                # unpaused by another call meanwhile
+            if time.monotonic() > deadline:
+                raise rospy.ServiceException("the physics did not stop within %.0f s"
+                                             % PAUSE_TIMEOUT)
+        return EmptyResponse()
+
+    def on_unpause_physics(self, _req):
+        """Runs the physics on from where it stopped (paced from now: the pause is not
+        made up), as Gazebo's /gazebo/unpause_physics. Unpausing a running world does
+        nothing."""
+        if not self._running.is_set():
+            self._running.set()
+            rospy.loginfo("sake_sim: physics running again at %.2f s", self.sim.time)
+        return EmptyResponse()
+
+    def _wait_while_paused(self):
+        """The physics thread's pause: publishes the servers' status meanwhile."""
+        self._paused.set()
+        rospy.loginfo("sake_sim: physics paused at %.2f s", self.sim.time)
+        while not self._running.wait(PAUSED_STATUS_PERIOD):
+            if self._stop.is_set() or rospy.is_shutdown():
+                break
+            self.status.tick_all()
+        self._paused.clear()
 
     def _gripper_params(self):
         """Gripper names -> servo ids, action names, namespaces, per interface."""
@@ -495,6 +546,11 @@ class SimNode:
         pacer = Pacer(self.rate, self.sim.time, warn=lambda text: rospy.logwarn("sake_sim: " + text))
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
+            if not self._running.is_set():
+                self._wait_while_paused()
+                pacer.restart(self.sim.time)
+                self._last_performance = None  # (its next factor would count the pause)
+                continue
             try:
                 self.sim.step()  # recovers from divergences itself (SimGripper.faults)
             except Exception as e:  # an engine fault: say so, end goals, stop

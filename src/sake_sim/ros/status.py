@@ -56,6 +56,13 @@ class StatusTicker:
                 self._due += [s for s in due if s not in self._due]
                 self._cond.notify()
 
+    def tick_all(self):
+        """Every server's status is due (the physics paused: no periods to count)."""
+        if self._every:
+            with self._cond:
+                self._due += [s for s, _ in self._every if s not in self._due]
+                self._cond.notify()
+
     def stop(self):
         with self._cond:
             self._stopped = True
