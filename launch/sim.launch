@@ -13,6 +13,7 @@
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>
   <arg name="calibration_duration" default="4.0" doc="seconds of the calibration close (the real driver: about 4)"/>
   <arg name="robot_state_publisher" default="true"/>
+  <arg name="paused" default="false" doc="start with the physics paused once the node is ready (after its startup calibration, if any), as Gazebo's paused:=true; ~unpause_physics runs it"/>
   <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display; rviz/gripper.rviz, or rviz/arm.rviz on the arm)"/>
   <arg name="robot_ns" default="ezgripper_single_mount" doc="interface B only"/>
   <arg name="action_name" default="gripper_cmd" doc="interface B only"/>
@@ -40,6 +41,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
     <param name="calibration_duration" value="$(arg calibration_duration)"/>
+    <param name="paused" value="$(arg paused)"/>
   </node>
 
   <!-- interface B: node "ezgripper_controller", action /<robot_ns>/ezgripper_controller/<action_name>.
@@ -62,6 +64,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="calibrate_on_start" value="$(arg calibrate_on_start)"/>
     <param name="calibration_duration" value="$(arg calibration_duration)"/>
+    <param name="paused" value="$(arg paused)"/>
   </node>
 
   <node if="$(arg robot_state_publisher)" name="robot_state_publisher" pkg="robot_state_publisher"

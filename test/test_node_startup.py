@@ -181,3 +181,36 @@ def test_robot_state_publisher_starts_unless_told_not_to(launch):
     assert "/robot_state_publisher" in nodes() and "/ezgripper" in nodes()
     assert nodes("robot_state_publisher:=false") == [n for n in nodes()
                                                      if n != "/robot_state_publisher"]
+
+
+@pytest.mark.parametrize("calibrate", ("false", "true"))
+def test_paused_starts_the_physics_paused_until_unpaused(calibrate):
+    """paused:=true: sim time stands once the node is ready (at its start, or after the
+    startup calibration), the gripper's action is served, and ~unpause_physics runs it."""
+    code = (
+        "import time, actionlib, rospy\n"
+        "from control_msgs.msg import GripperCommandAction\n"
+        "from std_srvs.srv import Empty\n"
+        "rospy.init_node('c')\n"
+        "rospy.wait_for_service('/ezgripper/unpause_physics', 60)\n"
+        "c = actionlib.SimpleActionClient('/ezgripper/main', GripperCommandAction)\n"
+        "while c.action_client.last_status_msg is None:  # (wall time: sim time stands)\n"
+        "    time.sleep(0.05)\n"
+        "t0 = rospy.get_time()\n"
+        "time.sleep(1.0)\n"
+        "print('STOOD', rospy.get_time() == t0, '%.2f' % t0, flush=True)\n"
+        "rospy.ServiceProxy('/ezgripper/unpause_physics', Empty)()\n"
+        "end = time.monotonic() + 30\n"
+        "while rospy.get_time() <= t0 + 0.5 and time.monotonic() < end:\n"
+        "    time.sleep(0.05)\n"
+        "print('RAN', rospy.get_time() > t0 + 0.5, flush=True)\n")
+    out, log = launch_and_run(["paused:=true", "calibrate_on_start:=" + calibrate,
+                               "calibration_duration:=1.0"], code)
+    assert "STOOD True" in out, out[-2000:]
+    assert "RAN True" in out, out[-2000:]
+    stood = float(out.split("STOOD True ")[1].split()[0])
+    if calibrate == "true":
+        assert stood >= 1.0  # paused after the calibration's 1 s close, and its open
+    else:
+        assert stood == 0.0  # paused from the start
+    assert "paused: call /ezgripper/unpause_physics to run" in log, log[-3000:]

@@ -322,6 +322,8 @@ class SimNode:
         gui = bool(rospy.get_param("~gui", False))
         self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
         self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
+        #: Gazebo's paused:=true: the physics paused once the node is ready.
+        self.start_paused = bool(rospy.get_param("~paused", False))
         calibration = float(rospy.get_param("~calibration_duration", P.CALIBRATION_DURATION))
         if not (math.isfinite(calibration) and calibration >= 0):
             raise ValueError("~calibration_duration must be >= 0 s, got %r" % calibration)
@@ -503,6 +505,8 @@ class SimNode:
 
     def run(self):
         rospy.on_shutdown(self.shutdown)
+        if self.start_paused and not self.calibrate_on_start:
+            self._running.clear()  # sim time stays at its start until ~unpause_physics
         self.thread.start()
         if self.calibrate_on_start:  # like the real node: calibrate and open, then advertise
             for ep in self.endpoints:
@@ -512,7 +516,10 @@ class SimNode:
         for ep in self.endpoints + self.arms:
             ep.start()
             self.status.take_over(ep.action_server)
-        rospy.loginfo("sake_sim: ready")
+        if self.start_paused:
+            self.on_pause_physics(None)  # (after the startup calibration; else already)
+        rospy.loginfo("sake_sim: ready%s", " (paused: call %s to run)" % (
+            rospy.resolve_name("~unpause_physics"),) if self.start_paused else "")
         rospy.spin()
 
     def shutdown(self):
