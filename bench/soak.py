@@ -9,7 +9,8 @@ soak: goals (hard close, open, position, release), lifts up and down onto the ob
 calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
 huge, negative and random positions and efforts, raw goals with empty ids and
 wall-clock stamps, preemption bursts, cancels of unknown ids, overlapping
-calibrations, reset_world with a goal in flight; every few goals an open that must
+calibrations, reset_world with a goal in flight, pause_physics with a goal in flight
+(cancelled, or the world reset, while paused, or not); every few goals an open that must
 open (the soak also resets the world every 7 cycles). Both print the node's
 resident memory growth (VmRSS after a warm-up and at the end), the joint_states
 rate (per wall and per sim second), goal outcomes, hung goals (no result within
@@ -111,6 +112,8 @@ def run(a):
     lift = rospy.Publisher(action + "/lift", Float64, queue_size=1)
     calibrate = rospy.ServiceProxy(action + "/calibrate", Empty)
     reset_world = rospy.ServiceProxy(node_name + "/reset_world", Empty)
+    pause = rospy.ServiceProxy(node_name + "/pause_physics", Empty)
+    unpause = rospy.ServiceProxy(node_name + "/unpause_physics", Empty)
     js = {"n": 0, "nan": 0, "first": None, "last": None, "q": None}
 
     def on_js(msg):
@@ -168,7 +171,7 @@ def run(a):
     send(100.0, 100.0)
     time.sleep(5.0)  # warm-up before the first memory reading
     rss0, wall0, n0, sim0 = rss_kb(pid), time.monotonic(), js["n"], js["last"] or 0.0
-    goals = cycles = 0
+    goals = cycles = pauses = 0
     while True:
         if a.mode == "soak" and time.monotonic() - wall0 > 60.0 * a.minutes:
             break
@@ -201,32 +204,50 @@ def run(a):
             continue
         r = rng.random()
         pick = (lambda: rng.choice(ODD)) if rng.random() < 0.5 else (lambda: rng.uniform(0, 100))
-        if r < 0.70:
+        if r < 0.68:
             send(pick(), pick(), wait=rng.random() < 0.8)
             goals += 1
-        elif r < 0.78:  # a burst of preempting goals
+        elif r < 0.76:  # a burst of preempting goals
             for _ in range(rng.randint(2, 6)):
                 send(pick(), pick(), wait=False)
                 goals += 1
             send(pick(), 100.0)
             goals += 1
-        elif r < 0.84:  # raw goals: empty ids, wall-clock and zero stamps
+        elif r < 0.82:  # raw goals: empty ids, wall-clock and zero stamps
             msg = GripperCommandActionGoal()
             msg.goal_id.id = rng.choice(["", "raw-%d" % goals])
             msg.goal_id.stamp = rospy.Time.from_sec(rng.choice([0.0, 1.8e9, time.time()]))
             msg.goal = to_msg(pick(), pick())
             raw.publish(msg)
             goals += 1
-        elif r < 0.90:
+        elif r < 0.88:
             cancel.publish(GoalID(id=rng.choice(["", "nobody-%d" % goals])))
             client.cancel_goal()
-        elif r < 0.95:
+        elif r < 0.93:
             lift.publish(Float64(rng.choice([0.1, 0.0, -0.1, -0.5, 0.5, rng.uniform(-0.5, 0.5)])))
             time.sleep(0.2)
-        elif r < 0.97:  # the world reset under a goal in flight: the goal must still end
+        elif r < 0.95:  # the world reset under a goal in flight: the goal must still end
             send(pick(), pick(), wait=False)
             goals += 1
             reset_world()
+            if client.wait_for_result(rospy.Duration(HUNG)):
+                outcomes[STATE.get(client.get_state())] += 1
+            else:
+                hung += 1
+        elif r < 0.97:  # paused with a goal in flight, cancelled or reset meanwhile or
+            send(pick(), pick(), wait=False)  # not: once unpaused the goal must still end
+            goals += 1
+            pause()
+            time.sleep(rng.uniform(0.0, 0.3))  # (wall time: sim time stands)
+            meanwhile = rng.random()
+            if meanwhile < 0.3:
+                client.cancel_goal()
+            elif meanwhile < 0.5:
+                reset_world()
+            if rng.random() < 0.3:
+                pause()  # a paused world paused again
+            unpause()
+            pauses += 1
             if client.wait_for_result(rospy.Duration(HUNG)):
                 outcomes[STATE.get(client.get_state())] += 1
             else:
@@ -251,7 +272,8 @@ def run(a):
           % (a.mode, a.engine, a.interface, a.object, wall, sim_s, goals))
     print("  joint_states: %d msgs, %.0f per wall s, %.1f per sim s; NaN: %d"
           % (msgs, msgs / wall, msgs / max(sim_s, 1e-9), js["nan"]))
-    print("  outcomes:", dict(outcomes), " hung:", hung, " final opens:", dict(reopen))
+    print("  outcomes:", dict(outcomes), " hung:", hung, " final opens:", dict(reopen),
+          " pauses:", pauses)
     print("  node VmRSS: %.1f MB after warm-up, %.1f MB at the end (%+.2f %%)"
           % (rss0 / 1024.0, rss1 / 1024.0, 100.0 * (rss1 - rss0) / rss0))
     rospy.signal_shutdown("done")
