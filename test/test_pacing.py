@@ -1,7 +1,9 @@
 """Real-time pacing, with a fake wall clock."""
 import pytest
 
-from sake_sim.pacing import BEHIND_WARNING, Pacer
+import threading
+
+from sake_sim.pacing import BEHIND_WARNING, Pacer, Pause
 
 
 class FakeWall:
@@ -64,3 +66,68 @@ def test_rejects_negative_or_nan_rates():
     for bad in (-1.0, float("nan")):
         with pytest.raises(ValueError):
             Pacer(bad)
+
+
+class Loop:
+    """A physics loop in a thread: counts its periods, holds when paused."""
+
+    def __init__(self, pause):
+        self.pause, self.periods, self.ticks = pause, 0, 0
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        while not self.stop.is_set():
+            if self.pause.requested:
+                self.pause.hold(0.01, self.tick, self.stop.is_set)
+                continue
+            self.periods += 1
+
+    def tick(self):
+        self.ticks += 1
+
+    def end(self):
+        self.stop.set()
+        self.thread.join(10)
+        assert not self.thread.is_alive()
+
+
+def test_a_requested_pause_holds_the_loop_until_resumed():
+    pause = Pause()
+    loop = Loop(pause)
+    try:
+        pause.request(loop.thread.is_alive, timeout=10)
+        held = loop.periods
+        while loop.ticks < 3:  # held a while, calling meanwhile
+            threading.Event().wait(0.01)
+        assert loop.periods == held
+        pause.request(loop.thread.is_alive, timeout=10)  # paused again: returns at once
+        assert pause.resume() and not pause.resume()  # True only when it was paused
+        while loop.periods == held:
+            threading.Event().wait(0.01)
+    finally:
+        loop.end()
+
+
+def test_a_request_without_a_loop_or_resumed_meanwhile_returns():
+    pause = Pause()
+    pause.request(lambda: False, timeout=10)  # no loop: nothing to wait for
+    assert pause.requested
+    pause.resume()
+    other = threading.Timer(0.05, pause.resume)  # resumed before any loop held
+    other.start()
+    pause.request(lambda: True, timeout=10)
+    assert not pause.requested
+    other.join()
+
+
+def test_a_loop_that_never_holds_is_a_timeout_and_stop_ends_a_hold():
+    pause = Pause()
+    with pytest.raises(TimeoutError):
+        pause.request(lambda: True, timeout=0.05)
+    loop = Loop(pause)  # paused from its start
+    while loop.ticks < 1:
+        threading.Event().wait(0.01)
+    assert loop.periods == 0
+    loop.end()  # stop() ends the hold: the thread finishes

@@ -1,9 +1,11 @@
-"""Keeps simulated time in step with the wall clock (ROS- and engine-free).
+"""Keeps simulated time in step with the wall clock, and pauses it (ROS- and engine-free).
 
 ``Pacer.after_step(sim_time)`` sleeps until the wall clock catches up with the
 simulation at the requested real-time factor, and reports (at most once per
-``warn_every`` s) when the engine cannot keep up.
+``warn_every`` s) when the engine cannot keep up. ``Pause`` stops a physics loop
+between two periods from another thread, as Gazebo's pause_physics.
 """
+import threading
 import time
 
 #: Fall this far behind (s of wall time) before saying so. CHOSEN: above a GC pause.
@@ -43,3 +45,49 @@ class Pacer:
                 self._warn("simulation is %.1f s behind real time (the engine is slower than "
                            "%.2fx real time)" % (-ahead, self.rate))
         return ahead
+
+
+class Pause:
+    """A physics loop's pause, asked for from any thread (a ROS service's).
+
+    The loop calls ``hold`` at the top of each period while ``requested``; ``request``
+    returns once the loop holds (the period under way finished), ``resume`` lets it go.
+    """
+
+    def __init__(self):
+        self._running, self._held = threading.Event(), threading.Event()
+        self._running.set()
+
+    @property
+    def requested(self):
+        return not self._running.is_set()
+
+    def request(self, loop_alive, timeout):
+        """Pauses and waits (wall s, at most ``timeout``: else TimeoutError) until the loop
+        holds; returns at once if it already does, if ``loop_alive()`` turns false (no
+        loop to stop) or if another thread resumed meanwhile."""
+        self._running.clear()
+        deadline = time.monotonic() + timeout
+        while not self._held.wait(0.01):
+            if not loop_alive() or self._running.is_set():
+                return
+            if time.monotonic() > deadline:
+                raise TimeoutError("the physics did not stop within %.0f s" % timeout)
+
+    def resume(self):
+        """Lets the loop run on; True if it was paused."""
+        was = self.requested
+        self._running.set()
+        return was
+
+    def hold(self, every, meanwhile, stop):
+        """In the loop: waits until resumed or ``stop()``, calling ``meanwhile()`` every
+        ``every`` s of wall time."""
+        self._held.set()
+        try:
+            while not self._running.wait(every):
+                if stop():
+                    return
+                meanwhile()
+        finally:
+            self._held.clear()

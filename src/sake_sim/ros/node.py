@@ -46,7 +46,7 @@ from sake_sim.gripper.driver import Outcome
 from sake_sim import mounts
 from sake_sim.mounts import iiwa
 from sake_sim.model import build_urdf, geometry, names
-from sake_sim.pacing import Pacer
+from sake_sim.pacing import Pacer, Pause
 from sake_sim.ros import arm as arm_ros
 from sake_sim.ros import interface, publishing, relay, visuals
 from sake_sim.ros.status import StatusTicker
@@ -94,7 +94,6 @@ PAUSED_STATUS_PERIOD = 0.2
 PAUSE_TIMEOUT = 5.0
 
 
-
 def root_transform(backend, stamp):
     """The model's root link in WORLD_FRAME (upright where the mount stands it)."""
     t = TransformStamped()
@@ -103,6 +102,7 @@ def root_transform(backend, stamp):
         backend.root_position)
     t.transform.rotation.w = 1.0
     return t
+
 
 class GoalGuard:
     """Two hooks on actionlib's ActionServer (the SimpleActionServer's lower half).
@@ -421,10 +421,7 @@ class SimNode:
             self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
-        # ~pause_physics / ~unpause_physics, as Gazebo's: _running is cleared to pause,
-        # _paused is set by the physics thread once it has stopped between periods.
-        self._running, self._paused = threading.Event(), threading.Event()
-        self._running.set()
+        self.pause = Pause()  # ~pause_physics / ~unpause_physics, as Gazebo's
         self.pause_srv = rospy.Service("~pause_physics", Empty, self.on_pause_physics)
         self.unpause_srv = rospy.Service("~unpause_physics", Empty, self.on_unpause_physics)
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
@@ -452,36 +449,20 @@ class SimNode:
         timeouts); goals are still taken, cancels and ~reset_world still act, and the
         action servers' status goes on (PAUSED_STATUS_PERIOD). Pausing a paused world
         does nothing."""
-        self._running.clear()
-        deadline = time.monotonic() + PAUSE_TIMEOUT
-        while not self._paused.wait(0.01):
-            if (not self.thread.is_alive() or self._stop.is_set()
-                    or self._running.is_set()):
-                break  # no physics thread to stop (not started yet, or shut down), or
-                # unpaused by another call meanwhile
-            if time.monotonic() > deadline:
-                raise rospy.ServiceException("the physics did not stop within %.0f s"
-                                             % PAUSE_TIMEOUT)
+        try:
+            self.pause.request(lambda: self.thread.is_alive() and not self._stop.is_set(),
+                               PAUSE_TIMEOUT)
+        except TimeoutError as e:
+            raise rospy.ServiceException(str(e))
         return EmptyResponse()
 
     def on_unpause_physics(self, _req):
         """Runs the physics on from where it stopped (paced from now: the pause is not
         made up), as Gazebo's /gazebo/unpause_physics. Unpausing a running world does
         nothing."""
-        if not self._running.is_set():
-            self._running.set()
+        if self.pause.resume():
             rospy.loginfo("sake_sim: physics running again at %.2f s", self.sim.time)
         return EmptyResponse()
-
-    def _wait_while_paused(self):
-        """The physics thread's pause: publishes the servers' status meanwhile."""
-        self._paused.set()
-        rospy.loginfo("sake_sim: physics paused at %.2f s", self.sim.time)
-        while not self._running.wait(PAUSED_STATUS_PERIOD):
-            if self._stop.is_set() or rospy.is_shutdown():
-                break
-            self.status.tick_all()
-        self._paused.clear()
 
     def _gripper_params(self):
         """Gripper names -> servo ids, action names, namespaces, per interface."""
@@ -506,7 +487,8 @@ class SimNode:
     def run(self):
         rospy.on_shutdown(self.shutdown)
         if self.start_paused and not self.calibrate_on_start:
-            self._running.clear()  # sim time stays at its start until ~unpause_physics
+            # sim time stays at its start until ~unpause_physics
+            self.pause.request(lambda: False, PAUSE_TIMEOUT)
         self.thread.start()
         if self.calibrate_on_start:  # like the real node: calibrate and open, then advertise
             for ep in self.endpoints:
@@ -553,8 +535,10 @@ class SimNode:
         pacer = Pacer(self.rate, self.sim.time, warn=lambda text: rospy.logwarn("sake_sim: " + text))
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
-            if not self._running.is_set():
-                self._wait_while_paused()
+            if self.pause.requested:
+                rospy.loginfo("sake_sim: physics paused at %.2f s", self.sim.time)
+                self.pause.hold(PAUSED_STATUS_PERIOD, self.status.tick_all,
+                                lambda: self._stop.is_set() or rospy.is_shutdown())
                 pacer.restart(self.sim.time)
                 self._last_performance = None  # (its next factor would count the pause)
                 continue
