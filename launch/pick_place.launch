@@ -8,7 +8,7 @@
   <arg name="gui" default="false"/>
   <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display)"/>
   <arg name="run_pick_place" default="true" doc="start the pick_place client"/>
-  <arg name="robot_state_publisher" default="true"/>
+  <arg name="robot_state_publisher" default="true" doc="tf of the robot's links (false saves CPU unpaced: see the README on its parameter look-ups)"/>
   <include file="$(find sake_sim)/launch/sim.launch">
     <arg name="engine" value="$(arg engine)"/>
     <arg name="mount" value="iiwa"/>

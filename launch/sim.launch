@@ -12,7 +12,7 @@
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>
   <arg name="calibration_duration" default="4.0" doc="seconds of the calibration close (the real driver: about 4)"/>
-  <arg name="robot_state_publisher" default="true"/>
+  <arg name="robot_state_publisher" default="true" doc="tf of the robot's links (false saves CPU unpaced: see the README on its parameter look-ups)"/>
   <arg name="paused" default="false" doc="start with the physics paused once the node is ready (after its startup calibration, if any), as Gazebo's paused:=true; ~unpause_physics runs it"/>
   <arg name="rviz" default="false" doc="open RViz over the simulation (needs a display; rviz/gripper.rviz, or rviz/arm.rviz on the arm)"/>
   <arg name="robot_ns" default="ezgripper_single_mount" doc="interface B only"/>
