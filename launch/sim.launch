@@ -70,6 +70,14 @@
   <node if="$(arg robot_state_publisher)" name="robot_state_publisher" pkg="robot_state_publisher"
         type="robot_state_publisher"/>
   <arg name="_rviz_view" value="$(eval 'arm' if arg('mount') == 'iiwa' else 'gripper')"/>
+  <!-- the configs name interface A's topics; on B they are remapped to its action's -->
+  <arg name="_base" value="$(eval '/ezgripper/main' if arg('interface') == 'driver' else '/' + arg('robot_ns') + '/ezgripper_controller/' + arg('action_name'))"/>
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz"
-        args="-d $(find sake_sim)/rviz/$(arg _rviz_view).rviz"/>
+        args="-d $(find sake_sim)/rviz/$(arg _rviz_view).rviz">
+    <remap from="/ezgripper/main/objects/markers" to="$(arg _base)/objects/markers"/>
+    <remap from="/ezgripper/main/proximity/left_ezgripper_prox_L1_1" to="$(arg _base)/proximity/left_ezgripper_prox_L1_1"/>
+    <remap from="/ezgripper/main/proximity/left_ezgripper_prox_L2_1" to="$(arg _base)/proximity/left_ezgripper_prox_L2_1"/>
+    <remap from="/ezgripper/main/proximity/left_ezgripper_prox_L1_2" to="$(arg _base)/proximity/left_ezgripper_prox_L1_2"/>
+    <remap from="/ezgripper/main/proximity/left_ezgripper_prox_L2_2" to="$(arg _base)/proximity/left_ezgripper_prox_L2_2"/>
+  </node>
 </launch>

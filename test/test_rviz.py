@@ -1,5 +1,6 @@
 """``rviz:=true``: RViz comes up over the simulation with its config and listens to what
-the node publishes for it (a real roslaunch, a real master, RViz on a virtual screen)."""
+the node publishes for it, on either interface (a real roslaunch, a real master, RViz on
+a virtual screen)."""
 import os
 import signal
 import subprocess
@@ -46,17 +47,20 @@ def subscriptions(env, node, topics, timeout=60.0):
         time.sleep(0.2)
 
 
-@pytest.mark.parametrize("mount", ("lift", "iiwa"))
-def test_rviz_listens_to_the_robot_the_objects_and_the_sensors(screen, mount):
+@pytest.mark.parametrize("mount, interface, base", (
+    ("lift", "driver", "/ezgripper/main"), ("iiwa", "driver", "/ezgripper/main"),
+    ("lift", "noetic", "/ezgripper_single_mount/ezgripper_controller/gripper_cmd")))
+def test_rviz_listens_to_the_robot_the_objects_and_the_sensors(screen, mount, interface, base):
     port = free_port()
     env = ros_env(ROS_MASTER_URI="http://127.0.0.1:%d" % port, DISPLAY=screen)
     sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch", "rviz:=true",
-                            "mount:=" + mount, "calibrate_on_start:=false"],
+                            "mount:=" + mount, "interface:=" + interface,
+                            "calibrate_on_start:=false"],
                            env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True, start_new_session=True)
     try:
-        topics = {"/tf", "/tf_static", "/ezgripper/main/objects/markers"} | {
-            "/ezgripper/main/proximity/left_ezgripper_prox_" + s for s in SENSORS}
+        topics = {"/tf", "/tf_static", base + "/objects/markers"} | {
+            base + "/proximity/left_ezgripper_prox_" + s for s in SENSORS}
         got = subscriptions(env, "/rviz", topics)
         alive = sim.poll() is None
     finally:
