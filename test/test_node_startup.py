@@ -188,9 +188,17 @@ def test_paused_starts_the_physics_paused_until_unpaused(calibrate):
     """paused:=true: sim time stands once the node is ready (at its start, or after the
     startup calibration), the gripper's action is served, and ~unpause_physics runs it."""
     code = (
-        "import time, actionlib, rospy\n"
+        "import time, actionlib, rosgraph, rospy\n"
         "from control_msgs.msg import GripperCommandAction\n"
         "from std_srvs.srv import Empty\n"
+        "master = rosgraph.Master('/c')\n"
+        "while True:  # rospy reads /use_sim_time once, at init_node: after the launch set it\n"
+        "    try:\n"
+        "        if master.hasParam('/use_sim_time'):\n"
+        "            break\n"
+        "    except OSError:  # the master not up yet\n"
+        "        pass\n"
+        "    time.sleep(0.05)\n"
         "rospy.init_node('c')\n"
         "rospy.wait_for_service('/ezgripper/unpause_physics', 60)\n"
         "c = actionlib.SimpleActionClient('/ezgripper/main', GripperCommandAction)\n"
