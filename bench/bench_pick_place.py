@@ -85,8 +85,8 @@ def run(engine, launch_args=()):
                ROS_HOME=tempfile.mkdtemp(prefix="sake_bench_"))
     proc = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "pick_place.launch",
                              "engine:=%s" % engine, "real_time_factor:=0",
-                             "run_pick_place:=false"] + list(launch_args), env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+                             "run_pick_place:=false"] + list(launch_args),
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         client = subprocess.Popen([sys.executable, __file__, "--client"], env=env,
                                   stdout=subprocess.PIPE, text=True)

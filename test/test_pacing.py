@@ -131,3 +131,8 @@ def test_a_loop_that_never_holds_is_a_timeout_and_stop_ends_a_hold():
         threading.Event().wait(0.01)
     assert loop.periods == 0
     loop.end()  # stop() ends the hold: the thread finishes
+    started_paused = Loop(Pause(paused=True))  # (paused:=true: held from the first period)
+    while started_paused.ticks < 1:
+        threading.Event().wait(0.01)
+    assert started_paused.periods == 0
+    started_paused.end()

@@ -48,4 +48,4 @@ def test_a_urdf_object_is_the_box_of_its_extent_and_the_table_is_in_the_world():
 def test_no_object_can_take_the_world_frame_or_the_markers_topic():
     from sake_sim.ros import node
     from sake_sim.scenes import scene_file
-    assert {node.WORLD_FRAME, "markers"} <= scene_file.RESERVED_NAMES
+    assert {node.WORLD_FRAME, node.MARKERS} <= scene_file.RESERVED_NAMES

@@ -54,9 +54,10 @@ class Pause:
     returns once the loop holds (the period under way finished), ``resume`` lets it go.
     """
 
-    def __init__(self):
+    def __init__(self, paused=False):
         self._running, self._held = threading.Event(), threading.Event()
-        self._running.set()
+        if not paused:  # (paused: the loop holds from its first period)
+            self._running.set()
 
     @property
     def requested(self):

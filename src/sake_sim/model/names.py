@@ -6,6 +6,9 @@ FINGERS = ("1", "2")
 SEGMENTS = ("base", "tip")  # L1 and L2
 
 PALM_LINK = PREFIX + "_ezgripper_palm_link"
+#: The frame of the objects' poses, and the parent of the model's root in tf: REP 105's
+#: world frame (the engines' world: z up, the floor at z 0). An object cannot take it.
+WORLD_FRAME = "world"
 # What carries the palm names its own links and joints (sake_sim.mounts).
 
 

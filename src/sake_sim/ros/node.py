@@ -61,9 +61,9 @@ FEEDBACK_PERIOD = 0.05  # s of sim time between interface B feedback messages. C
 #: about as much as a physics step, so /clock at every 1 ms step would cap the node.
 CLOCK_RATE = 100.0
 INTERFACES = ("driver", "noetic")
-#: The frame of the objects' poses, and the parent of the model's root in tf: REP 105's
-#: world frame (the engines' world: z up, the floor at z 0).
-WORLD_FRAME = "world"
+WORLD_FRAME = names.WORLD_FRAME
+#: The latched MarkerArray of the objects and the table for RViz: <base>/objects/MARKERS.
+MARKERS = "markers"
 DIAGNOSTICS_PERIOD = 1.0  # s, the real driver's rate (DRV)
 #: The simulator's own figures (diagnostic_msgs/DiagnosticStatus, at DIAGNOSTICS_PERIOD of
 #: sim time), as Gazebo's /gazebo/performance_metrics: the real-time factor, and the
@@ -416,12 +416,14 @@ class SimNode:
             start = rospy.Time.from_sec(self.sim.time)
             self.world_tf.publish(TFMessage([root_transform(backend, start)]))
             # the objects and the table for RViz, in the objects' frames (ros/visuals.py)
-            self.markers = rospy.Publisher("%s/objects/markers" % self.endpoints[0].base,
+            self.markers = rospy.Publisher("%s/objects/%s" % (self.endpoints[0].base, MARKERS),
                                            MarkerArray, queue_size=1, latch=True)
             self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
         self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
         self._stop = threading.Event()
-        self.pause = Pause()  # ~pause_physics / ~unpause_physics, as Gazebo's
+        # ~pause_physics / ~unpause_physics, as Gazebo's; paused:=true without a startup
+        # calibration: sim time stays at its start until ~unpause_physics
+        self.pause = Pause(paused=self.start_paused and not self.calibrate_on_start)
         self.pause_srv = rospy.Service("~pause_physics", Empty, self.on_pause_physics)
         self.unpause_srv = rospy.Service("~unpause_physics", Empty, self.on_unpause_physics)
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
@@ -486,9 +488,6 @@ class SimNode:
 
     def run(self):
         rospy.on_shutdown(self.shutdown)
-        if self.start_paused and not self.calibrate_on_start:
-            # sim time stays at its start until ~unpause_physics
-            self.pause.request(lambda: False, PAUSE_TIMEOUT)
         self.thread.start()
         if self.calibrate_on_start:  # like the real node: calibrate and open, then advertise
             for ep in self.endpoints:

@@ -50,17 +50,16 @@ class StatusTicker:
         A server due again before the thread has run gets one status, as a late timer
         fires once (unpaced, the thread can wait for the interpreter for several
         periods: the statuses came in bursts)."""
-        due = [s for s, every in self._every if n % every == 0]
-        if due:
-            with self._cond:
-                self._due += [s for s in due if s not in self._due]
-                self._cond.notify()
+        self._make_due([s for s, every in self._every if n % every == 0])
 
     def tick_all(self):
         """Every server's status is due (the physics paused: no periods to count)."""
-        if self._every:
+        self._make_due([s for s, _ in self._every])
+
+    def _make_due(self, servers):
+        if servers:
             with self._cond:
-                self._due += [s for s, _ in self._every if s not in self._due]
+                self._due += [s for s in servers if s not in self._due]
                 self._cond.notify()
 
     def stop(self):

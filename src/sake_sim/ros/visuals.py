@@ -30,14 +30,15 @@ def object_markers(scene, world_frame, stamp):
     and its table (in ``world_frame``)."""
     markers = []
     for spec in scene.objects:
+        centre, rgba = (0.0, 0.0, 0.0), spec.rgba  # a primitive: centred in its frame
         if spec.shape == "box":
-            shape, size, centre, rgba = Marker.CUBE, spec.size, (0.0, 0.0, 0.0), spec.rgba
+            shape, size = Marker.CUBE, spec.size
         elif spec.shape == "cylinder":
             d, h = spec.size
-            shape, size, centre, rgba = Marker.CYLINDER, (d, d, h), (0.0, 0.0, 0.0), spec.rgba
+            shape, size = Marker.CYLINDER, (d, d, h)
         elif spec.shape == "sphere":
             d = spec.size[0]
-            shape, size, centre, rgba = Marker.SPHERE, (d, d, d), (0.0, 0.0, 0.0), spec.rgba
+            shape, size = Marker.SPHERE, (d, d, d)
         else:  # a URDF: the box of its collision extent, in its root link's frame
             ext = spec.extent
             shape, size = Marker.CUBE, tuple(hi - lo for lo, hi in ext)

@@ -7,14 +7,15 @@ import math
 import os
 
 from sake_sim.gripper import params as P
+from sake_sim.model.names import WORLD_FRAME
 from sake_sim.scenes.objects import Scene, Table, check_clearance, object_spec
 
 _SCENE_KEYS = {"objects", "palm_clearance", "table"}
 _TABLE_KEYS = {"size", "position"}
 _OBJECT_KEYS = {"object", "name", "position", "yaw"}
-#: Names an object cannot have: the node's tf frame of the world and its markers' topic
-#: (an object's name is its tf frame and the last part of its pose topic).
-RESERVED_NAMES = {"world", "markers"}
+#: Names an object cannot have: the world's tf frame and the node's markers' topic (an
+#: object's name is its tf frame and the last part of its pose topic; ros/node.MARKERS).
+RESERVED_NAMES = {WORLD_FRAME, "markers"}
 
 
 def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
