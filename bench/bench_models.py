@@ -75,7 +75,7 @@ def close(engine, model):
         " ".join("%.2f" % q for q in b.joint_positions()))
     command(c, 100.0, 100.0, 1.5)
     r = command(c, 50.0, 100.0, 3.0)
-    err = abs(c.tendon - C.percent_to_closure(50.0))
+    err = abs(c.tendon - c.driver.stroke.closure(0.5))
     out += "; 50 %% goal: %s, %.3f rad off" % (
         "reached" if r is not None and r.reached_goal else "NOT reached", err)
     b.close()

@@ -24,6 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def measure(engine):
     """Every figure of one engine, SI units (masses kg, forces N, times s, lengths m)."""
     free = F.free_close(engine)
+    pm = F.percent_map(engine)
     grip = F.grip_force(engine)
     one, ten = F.efforts_at(engine, 1), F.efforts_at(engine, 10)
     jitter = F.hold_jitter(engine)
@@ -33,6 +34,11 @@ def measure(engine):
         "free_close_still_s": free["still_after"],
         "free_close_asymmetry_rad": free["asymmetry"],
         "free_close_closure": free["closure"],
+        "calibrated_zero_rad": pm["zero"],
+        "calibrated_close_percent": pm["closed_percent"],
+        "open_100_joint_rad": pm["open_joint"],
+        "goal_error_percent": max(pm["goal_errors"]),
+        "goals_reached": pm["goals_reached"],
         "grip_full_N": min(grip["full"]),
         "grip_hold_N": min(grip["hold"]),
         "wrapped_payload_kg": wrap["up_to"],
@@ -56,11 +62,21 @@ def measure(engine):
 #: (key, what, real gripper, SAKE's MuJoCo model, target, check(value) -> met)
 ROWS = (
     ("free_close_still_s", "free close from open at 100 %: still after (s)",
-     "~0.58 (2500 ticks at 63 rpm; HW, derived)", "0.40", "0.5-0.7",
-     lambda v: 0.5 <= v <= 0.7),
+     "~0.745 (2500 ticks at 49 rpm, the PWM cap of 800 of 1023; HW, derived)", "0.40",
+     "0.56-0.93 (+- 25 %)", lambda v: 0.745 * 0.75 <= v <= 0.745 * 1.25),
     ("free_close_asymmetry_rad", "free close: largest finger 1 - finger 2 (rad)", "", "",
      "<= 0.05", lambda v: v <= 0.05),
-    ("free_close_closure", "free close: closure reached (of its range)", "", "", "", None),
+    ("free_close_closure", "free close: closure reached (of CLOSURE_MAX)", "", "", "", None),
+    ("calibrated_zero_rad", "calibration's zero: where its close stopped (closure, rad)", "", "",
+     "", None),
+    ("calibrated_close_percent", "after it, a free torque close at 100 % reads (%)", "~0", "",
+     "0-3", lambda v: 0.0 <= v <= 3.0),
+    ("open_100_joint_rad", "a 100 % goal: the joint farthest from open (rad)", "0 (open)", "",
+     "<= 0.05", lambda v: v <= 0.05),
+    ("goal_error_percent", "goals of 10-90 % in free air: largest error (%)", "", "",
+     "within REACHED_TOLERANCE (~1.8 %)",
+     lambda v: v <= 100.0 * F.P.REACHED_TOLERANCE / F.P.STROKE_CLOSURE),
+    ("goals_reached", "... every one reached", "", "", "yes", lambda v: v),
     ("grip_full_N", "grip force at 100 %, each finger, fixed 60 mm box (N)", "35", "",
      "35 +- 15 %", lambda v: 29.75 <= v <= 40.25),
     ("grip_hold_N", "grip force under the holding torque (13 %) after it (N)", "", "", "", None),

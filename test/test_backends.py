@@ -47,7 +47,7 @@ def test_position_goal_reaches_its_target_within_limits(engine):
     b, c = make(engine)
     r = command(c, 60.0, 100.0, 2.0)
     assert r is not None and r.reached_goal and not r.stalled
-    assert c.tendon == pytest.approx(C.percent_to_closure(60.0), abs=P.REACHED_TOLERANCE)
+    assert c.tendon == pytest.approx(c.driver.stroke.closure(0.6), abs=P.REACHED_TOLERANCE)
     for q in b.joint_positions():
         assert P.JOINT_LOWER - 0.01 <= q <= P.JOINT_UPPER + 0.01
 
@@ -62,7 +62,7 @@ def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     c = GripperController(b)
     r = command(c, 50.0, 100.0, 3.0)
     assert r is not None and r.reached_goal
-    assert c.tendon == pytest.approx(C.percent_to_closure(50.0), abs=P.REACHED_TOLERANCE)
+    assert c.tendon == pytest.approx(c.driver.stroke.closure(0.5), abs=P.REACHED_TOLERANCE)
     fastest, seen = 0.0, []
     for _ in range(100):  # 1 s held
         c.step()
@@ -121,7 +121,7 @@ def test_a_hard_close_in_free_air_opens_again(engine, model):
     c = GripperController(b)
     for position in (50.0, 0.0):
         command(c, position, 100.0, 3.0)
-    assert c.tendon > C.percent_to_closure(70.0)  # it closed
+    assert c.tendon > c.driver.stroke.closure(0.7)  # it closed
     r = command(c, 100.0, 100.0, 3.0)
     assert r is not None and r.reached_goal
     assert max(b.joint_positions()) < 0.05  # open again

@@ -144,7 +144,7 @@ def test_the_coupled_baseline_servos_each_joint_to_half_the_closure(engine):
     c = GripperController(b, actuation="coupled")
     c.command(Goal.from_percent(50.0, 100.0))
     c.run(1.5)
-    half = 0.5 * C.percent_to_closure(50.0)
+    half = 0.5 * c.driver.stroke.closure(0.5)
     assert b.joint_positions() == pytest.approx((half,) * 4, abs=0.05)
     assert c.targets == (half,) * 4
     b.close()

@@ -8,6 +8,7 @@ from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Driver, Goal, Mode, NoeticRules, Outcome
 
 FULL = P.SERVO_TORQUE_AT_FULL_EFFORT
+STROKE = C.Stroke(2.5)
 
 
 class FakeServo:
@@ -30,12 +31,12 @@ class FakeServo:
 def test_goal_semantics_of_interface_a():
     assert Goal.from_percent(50.0, 0.0).mode == Mode.RELEASED  # effort 0 = release
     g = Goal.from_percent(0.0, 20.0)  # exactly 0 = torque mode
-    assert g.mode == Mode.TORQUE and g.closure == P.CLOSURE_MAX
+    assert g.mode == Mode.TORQUE and g.closure(STROKE) == P.CLOSURE_MAX
     assert g.torque == pytest.approx(0.2 * FULL)
     g = Goal.from_percent(0.01, 100.0)  # anything above 0 = position mode
     assert g.mode == Mode.POSITION
     g = Goal.from_percent(250.0, 300.0)  # clamped like the real driver
-    assert g.closure == 0.0 and g.torque == pytest.approx(FULL)
+    assert g.closure(STROKE) == 0.0 and g.torque == pytest.approx(FULL)
     with pytest.raises(C.BadCommand):
         Goal.from_percent(math.nan, 50.0)
     with pytest.raises(C.BadCommand):
@@ -54,7 +55,7 @@ def test_finishes_when_two_polls_match_after_the_reference_arrived():
     d = Driver()
     s = FakeServo(d)
     d.start(Goal.from_percent(50, 100), 0.0, 0.0)
-    target = C.percent_to_closure(50)
+    target = d.stroke.closure(0.5)
     # moves for 0.5 s, then sits at the target
     r, t = s.run_until_report(lambda t: target * min(t / 0.5, 1.0))
     assert r.outcome == Outcome.SUCCEEDED and r.reached_goal and not r.stalled
@@ -121,7 +122,7 @@ def test_a_new_goal_preempts_the_running_one():
     d.start(Goal.from_percent(10, 100), 0.0, 0.0)
     old = d.start(Goal.from_percent(90, 100), 0.5, 0.4)
     assert old.outcome == Outcome.PREEMPTED
-    assert d.busy and d.setpoint.closure == pytest.approx(C.percent_to_closure(90))
+    assert d.busy and d.setpoint.closure == pytest.approx(d.stroke.closure(0.9))
 
 
 def test_cancel_holds_the_current_position():
@@ -134,13 +135,17 @@ def test_cancel_holds_the_current_position():
     assert not d.busy
 
 
-def test_calibration_closes_for_four_seconds_then_opens():
-    d = Driver()
+def test_calibration_closes_for_four_seconds_records_zero_then_opens():
+    d = Driver(stroke=STROKE)
     d.calibrate(0.0, 0.0)
     assert d.calibrating and d.setpoint.mode == Mode.TORQUE
+    # the driver's torque: goal torque 100 of 1023, its PWM capped by the limit 500 (DRV)
+    assert d.setpoint.torque == pytest.approx(P.SERVO_STALL_TORQUE * 100 / 1023)
+    assert d.setpoint.pwm == pytest.approx(P.SERVO_STALL_TORQUE * 500 / 1023)
     d.update(3.9, 2.0)
-    assert d.setpoint.mode == Mode.TORQUE
-    d.update(P.CALIBRATION_DURATION, 2.0)
+    assert d.setpoint.mode == Mode.TORQUE and d.stroke is STROKE
+    d.update(P.CALIBRATION_DURATION, 2.2)
+    assert d.stroke.zero == 2.2  # where it stopped is now zero
     assert d.setpoint.mode == Mode.POSITION and d.setpoint.closure == 0.0  # opening
     assert d.calibrating
     s = FakeServo(d)
@@ -154,7 +159,7 @@ def test_noetic_rules_succeed_within_tolerance_and_abort_after_3_s():
     goal = Goal.from_noetic(P.NOETIC_CLOSED, 1.0)
     d.start(goal, 0.0, 0.0)
     assert d.update(0.1, 0.0) is None
-    r = d.update(0.2, goal.closure - 0.01)
+    r = d.update(0.2, goal.closure(d.stroke) - 0.01)
     assert r.outcome == Outcome.SUCCEEDED
     d.start(goal, 1.0, 0.0)
     r = None
@@ -166,7 +171,26 @@ def test_noetic_rules_succeed_within_tolerance_and_abort_after_3_s():
 
 
 def test_noetic_goal_scale_and_release():
-    assert Goal.from_noetic(P.NOETIC_OPEN, 0.5).closure == 0.0
+    assert Goal.from_noetic(P.NOETIC_OPEN, 0.5).closure(STROKE) == 0.0
+    assert Goal.from_noetic(P.NOETIC_CLOSED, 0.5).closure(STROKE) == STROKE.zero
     assert Goal.from_noetic(0.0, 0.0).mode == Mode.RELEASED
     with pytest.raises(C.BadCommand):
         Goal.from_noetic(math.nan, 0.5)
+
+
+def test_goals_and_readings_are_measured_on_the_drivers_own_stroke():
+    d = Driver(stroke=C.Stroke(2.0))
+    d.start(Goal.from_percent(25.0, 100.0), 0.0, 0.0)
+    assert d.setpoint.closure == pytest.approx(1.5)
+    d.calibrate(1.0, 1.5)
+    d.update(1.0 + P.CALIBRATION_DURATION, 2.8)
+    d.start(Goal.from_percent(25.0, 100.0), 6.0, 0.0)
+    assert d.setpoint.closure == pytest.approx(2.1)  # the same percent on the new zero
+
+
+def test_a_torque_close_past_the_zero_reports_zero_percent():
+    d = Driver(stroke=C.Stroke(2.0))
+    s = FakeServo(d)
+    d.start(Goal.from_percent(0.0, 100.0), 0.0, 0.0)
+    r, _ = s.run_until_report(lambda t: min(2.05, 4.0 * t))
+    assert d.stroke.percent(r.closure) == 0.0 and r.reached_goal

@@ -86,10 +86,13 @@ def test_motor_command_is_a_velocity_source_with_the_stall_torque_as_limit():
     speed, limit = motor_command(-0.5)
     assert speed < 0 and limit == pytest.approx(0.5)
     assert motor_command(0.0) == (0.0, 0.0)
-    # at full PWM the shaft turns at the data sheet's 63 rpm: a full stroke in 0.58 s
+    # at full PWM the shaft turns at the data sheet's 63 rpm: the 2500-tick stroke, the
+    # calibrated zero to open, in 0.58 s; at the driver's 100 % (800 of 1023) in 0.74 s
     full = motor_command(P.SERVO_STALL_TORQUE)[0]
     assert full * P.SERVO_TURN_PER_CLOSURE == pytest.approx(P.SERVO_NO_LOAD_SPEED)
-    assert P.CLOSURE_MAX / full == pytest.approx(0.58, abs=0.01)
+    assert P.STROKE_CLOSURE / full == pytest.approx(0.58, abs=0.01)
+    assert P.STROKE_CLOSURE / motor_command(P.SERVO_TORQUE_AT_FULL_EFFORT)[0] == pytest.approx(
+        0.745, abs=0.01)
 
 
 def test_the_gear_train_keeps_the_tension_a_stalled_close_reached():

@@ -59,7 +59,7 @@
     <parent link="left_ezgripper_palm_link"/><child link="left_ezgripper_finger_L1_1"/>
     <origin xyz="0.072569 0.03 0" rpy="-1.5708 0 1.57075"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
+    <limit lower="0" upper="1.94" effort="2.31404" velocity="5.54732"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_1">
@@ -79,7 +79,7 @@
     <parent link="left_ezgripper_finger_L1_1"/><child link="left_ezgripper_finger_L2_1"/>
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
+    <limit lower="0" upper="1.94" effort="1.78567" velocity="5.54732"/>
     <dynamics damping="0.000552448" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L1_2">
@@ -99,7 +99,7 @@
     <parent link="left_ezgripper_palm_link"/><child link="left_ezgripper_finger_L1_2"/>
     <origin xyz="0.072569 -0.03 0" rpy="1.5708 0 -1.57075"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.94" effort="2.61765" velocity="7.66237"/>
+    <limit lower="0" upper="1.94" effort="2.31404" velocity="5.54732"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="left_ezgripper_finger_L2_2">
@@ -119,7 +119,7 @@
     <parent link="left_ezgripper_finger_L1_2"/><child link="left_ezgripper_finger_L2_2"/>
     <origin xyz="0.052 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.94" effort="2.01995" velocity="7.66237"/>
+    <limit lower="0" upper="1.94" effort="1.78567" velocity="5.54732"/>
     <dynamics damping="0.000552448" friction="0"/>
   </joint>
 </robot>

@@ -10,6 +10,7 @@ import threading
 from sake_sim import backends
 from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import command as C
+from sake_sim.gripper import params as P
 from sake_sim.gripper.controller import GripperController
 from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
 from sake_sim.model.geometry import DEFAULT_MODEL
@@ -39,7 +40,9 @@ class SimGripper:
         self.servo_ids = list(servo_ids)
         self.backend = backend
         rules = NoeticRules() if interface == "noetic" else DriverRules()
-        driver = Driver(rules) if calibration_duration is None else Driver(rules, calibration_duration)
+        if calibration_duration is None:
+            calibration_duration = P.CALIBRATION_DURATION
+        driver = Driver(rules, calibration_duration, C.Stroke.default(backend.name, backend.model))
         self._servo_form = servo_form
         self.controller = GripperController(backend, driver, servo_form=servo_form)
         self.lock = threading.RLock()
@@ -125,8 +128,10 @@ class SimGripper:
     def _restart(self, text):
         old = self.controller.driver
         self.backend.restart()
+        # The driver keeps its calibration: the real one calibrates only when asked.
         self.controller = GripperController(
-            self.backend, Driver(old.rules, old.calibration_duration), servo_form=self._servo_form)
+            self.backend, Driver(old.rules, old.calibration_duration, old.stroke),
+            servo_form=self._servo_form)
         self.reset_reason = text
         if self._ticket is not None:
             self._ticket.finish(Report(Outcome.ABORTED, self.controller.tendon, 0.0, False, False,
@@ -153,6 +158,11 @@ class SimGripper:
 
     def closure(self):
         return C.tendon_closure(self.backend.joint_positions())
+
+    @property
+    def stroke(self):
+        """The servo's calibrated stroke (command.Stroke): what its percent is measured on."""
+        return self.controller.driver.stroke
 
 
 class Simulation:

@@ -91,6 +91,46 @@ def free_close(engine, seconds=1.5, **options):
     return out
 
 
+#: The position goals of the percent figure, driver percent.
+PERCENT_GOALS = (10.0, 30.0, 50.0, 70.0, 90.0)
+
+
+def _until_report(c, timeout=P.DRIVER_MOTION_TIMEOUT + 0.5):
+    t0 = c.backend.time
+    while not c.reports and c.backend.time - t0 < timeout:
+        c.step()
+    return c.reports[-1] if c.reports else None
+
+
+def percent_map(engine, goals=PERCENT_GOALS, **options):
+    """Percent as a user compares it with the hardware, after the driver's calibration.
+
+    Returns dict: ``zero`` (the calibration's zero, rad of closure), ``closed_percent``
+    (the reading after a free torque close at 100 %), ``open_joint`` (the joint farthest
+    from open after a 100 % goal, rad) and ``goal_errors`` (per goal of ``goals``, the
+    reading's distance from it, percent) with ``goals_reached`` (every one reached)."""
+    b, c = _controller(engine, scene_for("empty"), **options)
+    c.driver.calibrate(b.time, c.tendon)
+    while c.driver.calibrating:
+        c.step()
+    stroke = c.driver.stroke
+    closed = _close(c)
+    c.reports.clear()
+    c.command(Goal.from_percent(100.0, 100.0))
+    _until_report(c)
+    open_joint = max(abs(q) for q in b.joint_positions())
+    errors, reached = [], True
+    for goal in goals:
+        c.reports.clear()
+        c.command(Goal.from_percent(goal, 100.0))
+        r = _until_report(c)
+        reached = reached and r is not None and r.reached_goal
+        errors.append(abs(stroke.percent(c.tendon) - goal))
+    b.close()
+    return {"zero": stroke.zero, "closed_percent": stroke.percent(closed.closure),
+            "open_joint": open_joint, "goal_errors": errors, "goals_reached": reached}
+
+
 def grip_force(engine, effort=100.0, hold_seconds=1.0, **options):
     """Per-finger normal force on a fixed 60 mm box: at the close's torque (mean over
     the last 50 ms before the driver finishes) and under the holding torque after it.

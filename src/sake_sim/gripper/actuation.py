@@ -130,8 +130,11 @@ class Algorithm1Actuation(Actuation):
         sp, (new_pos, vel, acc), r, d, T = setpoint, reference, P.PROXIMITY_RANGE, distances, period
         # The one servo: its law on the tendon's closure, its motor, its gear train.
         rate = tendon.closure_rate(qd)
-        tau = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
-                                 sp.torque, T)[0]
+        # The law's PWM is capped by the torque-limit register (sp.pwm); the torque the
+        # motor gives at it, by the goal torque (sp.torque; the same but in calibration).
+        pwm = self.servo.torques((new_pos,), (vel,), (acc,), (closure,), (rate,),
+                                 sp.pwm, T)[0]
+        tau = pwm if pwm <= sp.torque else sp.torque
         # The joints the tendon moves, less those on their closed stop (the stop, not the
         # motor, takes their load there: they give no way, like a stalled joint).
         moving = [w > 0.0 and qj < P.ON_CLOSED_STOP for w, qj in zip(self._routes, q)]
@@ -143,9 +146,9 @@ class Algorithm1Actuation(Actuation):
         # and press. Stuck at a position, the quasi-static speed but never paying out:
         # the free speed there crept on past the goal until the gears let go, a saw tooth.
         if gears.stuck and sp.mode is Mode.TORQUE:
-            speed = motor_command(tau)[0]
+            speed = motor_command(pwm)[0]
         else:
-            speed = motor_command(tau - self._spring_load(q))[0]
+            speed = motor_command(pwm - self._spring_load(q))[0]
             if gears.stuck and speed < 0.0:
                 speed = 0.0
         if tau < 0.0:

@@ -20,6 +20,7 @@ import math
 from sake_sim.gripper import actuation as actuations
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
+from sake_sim.gripper.command import Stroke
 from sake_sim.gripper.driver import Driver, Mode
 from sake_sim.gripper.servo import motor_command
 from sake_sim.gripper.trajectory import ServoProfile
@@ -49,7 +50,9 @@ class GripperController:
         self.backend = backend
         self.substeps = ticks(period, backend.timestep)
         self.period = self.substeps * backend.timestep
-        self.driver = driver or Driver()
+        #: The servo's driver; by default one whose stroke is the zero a calibration of
+        #: this model on this engine finds (command.Stroke.default).
+        self.driver = driver or Driver(stroke=Stroke.default(backend.name, backend.model))
         self.reference = ServoProfile()
         #: What carries the palm (sake_sim.mounts): its moves run on minimum-jerk paths
         #: (an arm does not jump to full speed, and a step change of the lift's speed
@@ -76,8 +79,12 @@ class GripperController:
         return self.driver.start(goal, self.backend.time, self.tendon)
 
     def closure_fraction(self):
-        """The tendon closure over its range, 0 (open) .. 1 (closed)."""
+        """The tendon closure over its range, 0 (open) .. 1 (every joint on its stop)."""
         return self.tendon / P.CLOSURE_MAX
+
+    def opening(self):
+        """The servo's reading: its opening on the calibrated stroke, 0 (the zero) .. 1 (open)."""
+        return self.driver.stroke.opening(self.tendon)
 
     @property
     def tendon(self):
@@ -153,7 +160,7 @@ class GripperController:
         # The real servo's position is the tendon's: a new move starts from where the
         # fingers are, not from where a blocked reference had run ahead to.
         self.reference.hold(closure, t)
-        self.reference.retarget(sp.closure, t, max_speed=reference_speed(sp.torque))
+        self.reference.retarget(sp.closure, t, max_speed=reference_speed(sp.pwm))
 
     def _pressing(self):
         """A gripper link pressed into an object or the floor deeper than
@@ -208,8 +215,8 @@ class GripperController:
 
 
 def reference_speed(torque):
-    """Top speed of the servo's reference for a move at ``torque`` (N m), rad/s of
-    closure: the motor's no-load speed at that PWM (a DC motor's no-load speed scales
+    """Top speed of the servo's reference for a move whose PWM is capped at ``torque`` (N m
+    of stall torque, Setpoint.pwm), rad/s of closure: the motor's no-load speed at that PWM (a DC motor's no-load speed scales
     with its voltage, HW's 63 rpm at full PWM), carried to the closure. The springs'
     droop of the motor's speed (a few per cent) is left to the loop's P and I terms."""
     return max(motor_command(abs(torque))[0], MIN_REFERENCE_SPEED)

@@ -33,24 +33,32 @@ class Outcome(enum.Enum):
 
 
 class Setpoint:
-    """What the servo is told: mode, target closure (rad), torque limit (N m at its shaft).
-    ``version`` counts every change; ``move`` only those that command a move (a goal, a
-    calibration, a cancel's hold), not the driver's drop to its holding torque after one."""
+    """What the servo is told: mode, target closure (rad), torque (N m at its shaft).
+    ``pwm`` is the cap the torque-limit register puts on the motor's command, as the stall
+    torque it gives (N m; it caps the motor's speed): the torque itself unless the driver
+    sets the two apart, as its calibration does (goal torque 100 under a limit of 500,
+    DRV). ``version`` counts every change; ``move`` only those that command a move (a goal,
+    a calibration, a cancel's hold), not the driver's drop to its holding torque after one."""
 
-    __slots__ = ("mode", "closure", "torque", "version", "move")
+    __slots__ = ("mode", "closure", "torque", "pwm", "version", "move")
 
-    def __init__(self, mode=Mode.RELEASED, closure=0.0, torque=0.0, version=0, move=0):
+    def __init__(self, mode=Mode.RELEASED, closure=0.0, torque=0.0, version=0, move=0,
+                 pwm=None):
         self.mode, self.closure, self.torque, self.version = mode, closure, torque, version
+        self.pwm = torque if pwm is None else pwm
         self.move = move
 
 
 class Goal:
-    """A driver command in SI: mode, target closure (rad), the servo's torque limit (N m)."""
+    """A driver command: mode, the opening to go to (a fraction of the servo's calibrated
+    stroke, 1 = open: command.Stroke; None in torque mode and release) and the servo's
+    torque limit (N m). The driver that runs it turns the opening into a closure with its
+    own calibration."""
 
-    __slots__ = ("mode", "closure", "torque")
+    __slots__ = ("mode", "opening", "torque")
 
-    def __init__(self, mode, closure, torque):
-        self.mode, self.closure, self.torque = mode, closure, torque
+    def __init__(self, mode, opening, torque):
+        self.mode, self.opening, self.torque = mode, opening, torque
 
     @classmethod
     def from_percent(cls, position, max_effort):
@@ -58,10 +66,10 @@ class Goal:
         position = C.clamp_percent(position, "position")
         effort = C.clamp_percent(max_effort, "max_effort")
         if effort == 0.0:
-            return cls(Mode.RELEASED, 0.0, 0.0)
+            return cls(Mode.RELEASED, None, 0.0)
         if position == 0.0:
-            return cls(Mode.TORQUE, P.CLOSURE_MAX, C.effort_to_torque(effort))
-        return cls(Mode.POSITION, C.percent_to_closure(position), C.effort_to_torque(effort))
+            return cls(Mode.TORQUE, None, C.effort_to_torque(effort))
+        return cls(Mode.POSITION, C.percent_to_opening(position), C.effort_to_torque(effort))
 
     @classmethod
     def from_noetic(cls, position, max_effort):
@@ -69,8 +77,17 @@ class Goal:
         position = C.finite(position, "position")
         effort = C.clamp(C.finite(max_effort, "max_effort"), 0.0, 1.0)
         if effort == 0.0:
-            return cls(Mode.RELEASED, 0.0, 0.0)
-        return cls(Mode.POSITION, C.noetic_to_closure(position), C.noetic_effort_to_torque(effort))
+            return cls(Mode.RELEASED, None, 0.0)
+        return cls(Mode.POSITION, C.noetic_to_opening(position), C.noetic_effort_to_torque(effort))
+
+    def closure(self, stroke):
+        """The closure this goal sends the servo to on ``stroke``, rad: a torque-mode close
+        aims at every joint's closed stop (it closes until stopped), a release at open."""
+        if self.mode is Mode.TORQUE:
+            return P.CLOSURE_MAX
+        if self.mode is Mode.RELEASED:
+            return 0.0
+        return stroke.closure(self.opening)
 
 
 class Report:
@@ -102,39 +119,45 @@ class DriverRules:
     timeout = P.DRIVER_MOTION_TIMEOUT
     timeout_outcome = Outcome.SUCCEEDED
 
-    def done(self, goal, closure, previous, reference, arrived):
+    def done(self, target, closure, previous, reference, arrived, stroke):
         if previous is None or abs(closure - previous) >= P.DRIVER_STILL_TOLERANCE:
             return False
         return arrived or abs(reference - closure) > P.REACHED_TOLERANCE
 
 
 class NoeticRules:
-    """Interface B: done within 0.1 rad of the goal; ABORTED after 3 s."""
+    """Interface B: done within 0.1 rad of the goal (its radians, read off the servo
+    through the calibrated stroke); ABORTED after 3 s."""
 
     holding = False
     timeout = P.NOETIC_TIMEOUT
     timeout_outcome = Outcome.ABORTED
 
-    def done(self, goal, closure, previous, reference, arrived):
-        return abs(C.closure_to_noetic(closure) - C.closure_to_noetic(goal.closure)) \
-            < P.NOETIC_GOAL_TOLERANCE
+    def done(self, target, closure, previous, reference, arrived, stroke):
+        return abs(stroke.noetic(closure) - stroke.noetic(target)) < P.NOETIC_GOAL_TOLERANCE
 
 
 class _Move:
-    __slots__ = ("goal", "started", "next_poll", "previous")
+    __slots__ = ("goal", "target", "started", "next_poll", "previous")
 
-    def __init__(self, goal, now):
-        self.goal, self.started = goal, now
+    def __init__(self, goal, target, now):
+        self.goal, self.target, self.started = goal, target, now
         self.next_poll = now + P.DRIVER_POLL_PERIOD
         self.previous = None
 
 
 class Driver:
-    """Setpoint and running goal of one gripper's servo."""
+    """Setpoint, calibration and running goal of one gripper's servo.
 
-    def __init__(self, rules=None, calibration_duration=P.CALIBRATION_DURATION):
+    ``stroke`` (command.Stroke) is the servo's calibrated travel: every goal's opening
+    and every reading is measured on it. A calibration replaces it with the one it
+    finds; until then it is the one given (the model's on its engine: Stroke.default).
+    """
+
+    def __init__(self, rules=None, calibration_duration=P.CALIBRATION_DURATION, stroke=None):
         self.rules = rules or DriverRules()
         self.calibration_duration = calibration_duration
+        self.stroke = stroke or C.Stroke(P.STROKE_CLOSURE)
         self.setpoint = Setpoint()
         self._move = None
         self._calibration_until = None
@@ -149,9 +172,9 @@ class Driver:
         """A goal runs or a calibration's opening is due: update() has something to decide."""
         return self._move is not None or self._calibration_until is not None
 
-    def _set(self, mode, closure, torque, move=True):
+    def _set(self, mode, closure, torque, move=True, pwm=None):
         sp = self.setpoint
-        self.setpoint = Setpoint(mode, closure, torque, sp.version + 1, sp.move + bool(move))
+        self.setpoint = Setpoint(mode, closure, torque, sp.version + 1, sp.move + bool(move), pwm)
 
     def start(self, goal, now, closure):
         """Starts a goal; returns the report of a goal it preempts, or None.
@@ -160,8 +183,9 @@ class Driver:
         """
         preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
         self._calibration_until = None
-        self._set(goal.mode, goal.closure, goal.torque)
-        self._move = _Move(goal, now)
+        target = goal.closure(self.stroke)
+        self._set(goal.mode, target, goal.torque)
+        self._move = _Move(goal, target, now)
         self._move.previous = closure if isinstance(self.rules, DriverRules) else None
         return preempted
 
@@ -175,13 +199,13 @@ class Driver:
         return self._finish(Outcome.PREEMPTED, closure)
 
     def calibrate(self, now, closure):
-        """Starts calibration: close in torque mode (4 s by default), then open (DRV).
+        """Starts calibration: close in torque mode at the calibration's torque (4 s by
+        default), record where the servo stopped as its zero, then open (DRV).
 
-        Ends (preempts) a running goal. The simulated encoder has no offset to
-        find, so "recording zero" changes nothing; the motion is the real one.
+        Ends (preempts) a running goal.
         """
         preempted = self._finish(Outcome.PREEMPTED, closure) if self._move else None
-        self._set(Mode.TORQUE, P.CLOSURE_MAX, P.SERVO_TORQUE_AT_FULL_EFFORT)
+        self._set(Mode.TORQUE, P.CLOSURE_MAX, P.CALIBRATION_TORQUE, pwm=P.CALIBRATION_PWM)
         self._calibration_until = now + self.calibration_duration
         self._calibration_open = False
         return preempted
@@ -204,7 +228,8 @@ class Driver:
         if reference is None:
             reference = self.setpoint.closure
         if self._calibration_until is not None and now >= self._calibration_until:
-            self._calibration_until = None  # closed for 4 s: now open, as the driver does
+            self._calibration_until = None  # closed for 4 s: that is zero; now open (DRV)
+            self.stroke = C.Stroke(closure)
             self.start(Goal.from_percent(100.0, 100.0), now, closure)
             self._calibration_open = True
         move = self._move
@@ -215,11 +240,12 @@ class Driver:
         if goal.mode == Mode.RELEASED:
             return self._finish(Outcome.SUCCEEDED, closure, torque)
         if isinstance(self.rules, NoeticRules):
-            if self.rules.done(goal, closure, None, reference, arrived):
+            if self.rules.done(move.target, closure, None, reference, arrived, self.stroke):
                 return self._finish(Outcome.SUCCEEDED, closure, torque)
         elif now >= move.next_poll:  # the real driver polls every 0.1 s
             move.next_poll += P.DRIVER_POLL_PERIOD
-            if self.rules.done(goal, closure, move.previous, reference, arrived):
+            if self.rules.done(move.target, closure, move.previous, reference, arrived,
+                               self.stroke):
                 return self._finish(Outcome.SUCCEEDED, closure, torque)
             move.previous = closure
         if elapsed >= self.rules.timeout:
@@ -231,14 +257,14 @@ class Driver:
         return None
 
     def _finish(self, outcome, closure, torque=0.0):
-        goal = self._move.goal
+        goal, target = self._move.goal, self._move.target
         self._move = None
         self._calibration_open = False
         if self.rules.holding and goal.mode != Mode.RELEASED and outcome != Outcome.PREEMPTED:
             # DRV: after every move the servo drops to min(13 %, effort).
             hold = min(goal.torque, P.HOLDING_EFFORT_FRACTION * P.SERVO_TORQUE_AT_FULL_EFFORT)
             self._set(self.setpoint.mode, self.setpoint.closure, hold, move=False)
-        shortfall = goal.closure - closure
+        shortfall = target - closure
         if goal.mode == Mode.TORQUE:
             reached = True  # a torque-mode close's goal is to close until stopped
             stalled = shortfall > P.REACHED_TOLERANCE

@@ -10,6 +10,8 @@ backends import from it. Sources are abbreviated:
 * PAPER - Thiem et al., "Simulation of the underactuated Sake Robotics Gripper
   in V-REP".
 * CHOSEN - a value chosen for this simulator; the comment says why.
+* MEASURED / FITTED - measured on this model by the command named, or fitted to
+  the one fact named.
 """
 import math
 
@@ -132,13 +134,17 @@ DRIVER_TORQUE_LIMIT_MAX = 1023  # register full scale. HW.
 #: Holding torque after every move: min(13 %, effort), as a fraction. DRV.
 HOLDING_EFFORT_FRACTION = 0.13
 
-#: The finger's total closure (base + tip, Algorithm 1's newPos) at 0 %, rad.
-#: PAPER II-D maps the command to "all possible radians of the finger": base
-#: and tip travel together. (HW quotes 1.84..1.94 rad of *base* rotation for
-#: 100 % of servo travel; with only that, a free close would stop the bases at
-#: their limit with nothing left for the tips, and the tips could never meet.)
+#: The finger's total closure (base + tip, Algorithm 1's newPos) with every joint on
+#: its closed stop, rad: the tendon coordinate's range (gripper/tendon.py). PAPER II-D
+#: counts the command in "all possible radians of the finger": base and tip travel
+#: together. A free close never gets there: the fingertips meet first (STROKE_CLOSURE).
 CLOSURE_MAX = 2.0 * JOINT_UPPER
 
+#: The driver's calibration (DRV, libezgripper): a torque-mode close with goal torque
+#: 100 of 1023 under a torque limit of 500, for CALIBRATION_DURATION; the position it
+#: stopped at becomes the servo's zero (command.Stroke).
+DRIVER_CALIBRATION_GOAL_TORQUE = 100
+DRIVER_CALIBRATION_TORQUE_LIMIT = 500
 SERVO_NO_LOAD_SPEED = 2.0 * math.pi * 63.0 / 60.0  # rad/s of the servo's output shaft, 63 rpm at 12 V. HW.
 #: The servo's stroke: the driver's 2500 ticks from closed (zero) to open, rad of the shaft. HW/DRV.
 SERVO_STROKE = 2.0 * math.pi * DRIVER_FULL_TRAVEL_TICKS / SERVO_TICKS_PER_TURN
@@ -158,11 +164,40 @@ SERVO_MOTOR_DAMPING = SERVO_STALL_TORQUE / SERVO_NO_LOAD_SPEED
 BASE_PULLEY_RADIUS = 0.006
 #: Moment arm at the L1-L2 (tip) joint, m: the L2 pulley, radius 4.63 mm, at that joint. HW.
 TIP_PULLEY_RADIUS = 0.00463
+#: Where a calibration's close stops, the servo's zero, per (engine, model): the tendon
+#: closure, rad. MEASURED: ``python bench/calibration.py`` (a calibration on each engine
+#: and model; test_calibration.py checks each within CALIBRATED_ZERO_TOLERANCE). The
+#: fingertips meet with the tips on their closed stops and the bases near 1 rad, 72-74 %
+#: of CLOSURE_MAX. A servo that is not calibrated (calibrate_on_start:=false) starts
+#: with its model's zero from this table, so its percent agrees with a calibrated one.
+CALIBRATED_ZERO = {
+    ("bullet", "boxes"): 2.809, ("bullet", "mesh"): 2.866, ("bullet", "raw-mesh"): 2.868,
+    ("dart", "boxes"): 2.810, ("dart", "mesh"): 2.809, ("dart", "raw-mesh"): 2.809,
+}
+#: A calibration finds its table zero within this, rad of closure (~1 % of the stroke).
+#: CHOSEN: the engines settle the pressed fingertips to a few mrad.
+CALIBRATED_ZERO_TOLERANCE = 0.03
+#: The closure of the servo's whole stroke, closed (the zero) to open, rad: the
+#: reference model's calibrated zero (box model, Bullet). The driver's 2500 ticks
+#: (SERVO_STROKE) span it (DRV: zero = a torque close's stop, zero + 2500 = "maximum
+#: open position"), so the spool's ratio rests on it.
+STROKE_CLOSURE = CALIBRATED_ZERO[("bullet", "boxes")]
 #: The servo's shaft turns this many radians per radian of finger closure (the
-#: tendon.py coordinate, 0..CLOSURE_MAX): its whole stroke covers the whole closure.
-#: So the spool's radius is r_mean / SERVO_TURN_PER_CLOSURE (~5.4 mm) and a full
-#: no-load stroke takes SERVO_STROKE / SERVO_NO_LOAD_SPEED = 0.58 s, as HW derives.
-SERVO_TURN_PER_CLOSURE = SERVO_STROKE / CLOSURE_MAX
+#: tendon.py coordinate): its 2500-tick stroke covers the closure from the fingertips
+#: pressed together to open, STROKE_CLOSURE (not the joint limits' CLOSURE_MAX, which a
+#: close never reaches). So the spool's radius is r_mean / SERVO_TURN_PER_CLOSURE
+#: (~3.9 mm), a full no-load stroke takes SERVO_STROKE / SERVO_NO_LOAD_SPEED = 0.58 s as
+#: HW derives, and 0.74 s at the driver's 100 % effort (its PWM cap, 800 of 1023).
+SERVO_TURN_PER_CLOSURE = SERVO_STROKE / STROKE_CLOSURE
+#: Share of the servo's pull that reaches the finger joints through the tendon's route,
+#: a fraction: the wire runs over two palm pegs and three pulleys per finger (HW, SAKE's
+#: routing), and a wire dragged over pins loses tension to friction (the capstan
+#: equation, e^(-mu theta): mu ~0.15 over ~3 rad of wrap gives ~0.64). FITTED to one
+#: fact: SAKE's 35 N grip force (HW) at 100 % effort. The servo's torque (data sheet,
+#: at its output shaft) over the spool of this stroke gives 55 N without it, which no
+#: real tendon delivers; so the grip force is matched here, not predicted, and the
+#: payloads remain the model's predictions.
+TENDON_EFFICIENCY = 0.64
 #: Efficiency of the servo's gear train driven backwards (the tendon back-driving the
 #: motor), a fraction. The transmission passes the motor's torque to the tendon when
 #: the motor drives; back-driven, a lossy gear train holds up to motor torque /
@@ -250,11 +285,19 @@ TIP_PUSHED_TOLERANCE = 0.02  # rad
 DRIVER_POLL_PERIOD = 0.1  # s, the driver compares servo readings this often. DRV.
 DRIVER_MOTION_TIMEOUT = 5.0  # s, it stops waiting after this. DRV.
 #: Two readings "match" within this, rad (the servo reports whole ticks:
-#: 1 tick = CLOSURE_MAX / 2500 ~ 0.8 mrad; CHOSEN a few ticks).
+#: 1 tick = STROKE_CLOSURE / 2500 ~ 1.1 mrad of closure; CHOSEN a few ticks).
 DRIVER_STILL_TOLERANCE = 0.004
-#: A finished position goal "reached" it within this closure error, rad (~2.6 %). CHOSEN.
+#: A finished position goal "reached" it within this closure error, rad (~1.8 % of the
+#: stroke). CHOSEN.
 REACHED_TOLERANCE = 0.05
 CALIBRATION_DURATION = 4.0  # s, torque-mode close during calibration. DRV.
+#: The calibration's close, N m at the servo's shaft: the goal torque under its limit. DRV.
+CALIBRATION_TORQUE = SERVO_STALL_TORQUE * min(
+    DRIVER_CALIBRATION_GOAL_TORQUE, DRIVER_CALIBRATION_TORQUE_LIMIT) / DRIVER_TORQUE_LIMIT_MAX
+#: ... and the cap its torque limit puts on the motor's command, as stall torque, N m: the
+#: register caps the PWM (DRV), so the servo closes at up to 500/1023 of its no-load
+#: speed (~1.2 s for the stroke), well inside the calibration's 4 s.
+CALIBRATION_PWM = SERVO_STALL_TORQUE * DRIVER_CALIBRATION_TORQUE_LIMIT / DRIVER_TORQUE_LIMIT_MAX
 #: Interface B: success when |position - goal| < 0.1 rad, give up after 3 s. DRV.
 NOETIC_GOAL_TOLERANCE = 0.1
 NOETIC_TIMEOUT = 3.0

@@ -5,7 +5,8 @@ pulley, r_b = 6 mm) and its tip (the L2 pulley, r_t = 4.63 mm) close. The
 servo's spool takes in both fingers' tendons and one tension acts in both
 (the tension is shared), so the servo's encoder reads their mean. By virtual
 work a servo torque ``tau`` (N m at the shaft) is a tension ``tau / (2 r_s)``
-(r_s the spool's radius) and a joint torque ``tension * r`` at each joint.
+(r_s the spool's radius) and a joint torque ``tension * r`` at each joint, less
+the share friction takes over the route (TENDON_EFFICIENCY).
 
 The pull is counted in radians of *closure*: a finger's closure is
 ``w_b q_b + w_t q_t`` with ``w = r / r_mean`` (``w_b + w_t = 2``), so that it spans
@@ -22,9 +23,11 @@ TIP_WEIGHT = P.TIP_PULLEY_RADIUS / MEAN_PULLEY_RADIUS
 #: Per joint in names.FINGER_JOINTS order (base 1, tip 1, base 2, tip 2).
 WEIGHTS = (BASE_WEIGHT, TIP_WEIGHT, BASE_WEIGHT, TIP_WEIGHT)
 #: Joint torque per N m of servo torque: tension per servo torque (1 / 2 r_s) times the
-#: pulley radius, = w k / 2 with k = SERVO_TURN_PER_CLOSURE (virtual work).
-_TORQUE_SHARE = tuple(0.5 * w * P.SERVO_TURN_PER_CLOSURE for w in WEIGHTS)
-SPOOL_RADIUS = MEAN_PULLEY_RADIUS / P.SERVO_TURN_PER_CLOSURE  # m (~5.4 mm)
+#: pulley radius, = w k / 2 with k = SERVO_TURN_PER_CLOSURE (virtual work), less what
+#: the route's friction takes (TENDON_EFFICIENCY).
+_TORQUE_SHARE = tuple(0.5 * w * P.SERVO_TURN_PER_CLOSURE * P.TENDON_EFFICIENCY
+                      for w in WEIGHTS)
+SPOOL_RADIUS = MEAN_PULLEY_RADIUS / P.SERVO_TURN_PER_CLOSURE  # m (~3.9 mm)
 
 
 def finger_closure(base, tip):

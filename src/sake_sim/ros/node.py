@@ -197,7 +197,7 @@ class GripperEndpoint:
         return interface.goal_from_msg(cmd)
 
     def result(self, report):
-        return interface.result_from_report(report)
+        return interface.result_from_report(report, self.gripper.stroke)
 
     def feedback(self):
         """Feedback while moving, or None: the real interface A driver sends none."""
@@ -207,7 +207,8 @@ class GripperEndpoint:
         """A rejected goal's result: what the gripper measures now (it did not move)."""
         g = self.gripper
         with g.lock:
-            return interface.result_for_rejected(g.closure(), g.controller.mean_torque())
+            return interface.result_for_rejected(g.closure(), g.controller.mean_torque(),
+                                                 g.stroke)
 
     def on_lift(self, msg):
         h = msg.data
@@ -292,16 +293,17 @@ class NoeticEndpoint(GripperEndpoint):
         return interface.noetic_goal_from_msg(cmd)
 
     def result(self, report):
-        return interface.noetic_result_from_report(report)
+        return interface.noetic_result_from_report(report, self.gripper.stroke)
 
     def rejected_result(self):
         g = self.gripper
         with g.lock:
-            return interface.noetic_result_for_rejected(g.closure(), g.controller.mean_torque())
+            return interface.noetic_result_for_rejected(g.closure(), g.controller.mean_torque(),
+                                                        g.stroke)
 
     def feedback(self):
         g = self.gripper
-        return interface.noetic_feedback(g.closure(), g.controller.mean_torque())
+        return interface.noetic_feedback(g.closure(), g.controller.mean_torque(), g.stroke)
 
 
 class SimNode:
@@ -627,7 +629,7 @@ class SimNode:
                                                      for part in poses[name] for v in part]
             if self.interface == "noetic":
                 present[self._joint_channels[g.name]] = interface.noetic_joint_positions(
-                    C.tendon_closure(q))
+                    C.tendon_closure(q), g.stroke)
                 continue
             joints.append((list(q) + list(mount_q), list(qd) + list(mount_qd),
                            list(tau) + [0.0] * len(mount_q)))
