@@ -16,6 +16,10 @@ from sake_sim.scenes.objects import scene_for
 
 SHORT_HOLD = 1.0  # s: the test episodes' lifted hold (the comparison's is 10 s)
 CENTRE = pol.from_unit([0.5] * len(pol.PARAMETERS))  # approach 27.5 mm, 55 %, lift after 0.8 s
+#: The centre's approach, effort and offset, lifting once its close has wrapped the can: a
+#: 55 % close runs at 55 % of the PWM's speed over the 2500-tick stroke, and its contacts
+#: span the can's wrenches ~1 s after the command (at 0.8 s they do not yet: epsilon 0).
+WRAPPED = CENTRE[:3] + (1.2,)
 
 
 def make(engine, **kw):
@@ -98,14 +102,15 @@ def test_a_seed_places_the_object_as_the_comparisons_trial(engine):
 
 @pytest.mark.parametrize("engine", backends.ENGINES)
 def test_each_reward_on_a_held_and_a_missed_grasp(engine):
-    """The centre policy holds the can (sparse 1, positive grasp quality at the lift); a
+    """A policy that waits for its close holds the can (sparse 1, positive grasp quality at
+    the lift); a
     policy that lifts with open fingers (sparse 0, grasp quality 0, a far lower shaped
     return) does not."""
     returns = {}
     for reward in ("sparse", "shaped", "grasp_quality"):
         env = make(engine, reward=reward).unwrapped
         try:
-            returns[reward, "held"] = pol.run_episode(env, CENTRE, 2)[:2]
+            returns[reward, "held"] = pol.run_episode(env, WRAPPED, 2)[:2]
             returns[reward, "missed"] = _lift_without_closing(env, 2)
         finally:
             env.close()

@@ -85,7 +85,9 @@ class DriverContract(unittest.TestCase):
     def test_04_hard_close_then_soft_close(self):
         state, res = self.send(0.0, 100.0)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
-        self.assertLess(res.position, 30.0)
+        # the servo's zero is where a calibration's close stops (here the model's, as
+        # the node did not calibrate): a free hard close reads 0-3 %, as on the hardware
+        self.assertLessEqual(res.position, 3.0)
         closed = self.joints.fingers()
         self.assertGreater(min(closed), 0.5)
         self.send(100.0, 100.0)
@@ -99,7 +101,7 @@ class DriverContract(unittest.TestCase):
 
     def test_05_position_mode_in_free_space(self):
         self.send(100.0, 100.0)
-        state, res = self.send(70.0, 100.0)  # the fingers meet at ~55 %: stay short of it
+        state, res = self.send(70.0, 100.0)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         self.assertAlmostEqual(res.position, 70.0, delta=3.0)
         self.assertTrue(res.reached_goal)
@@ -124,6 +126,11 @@ class DriverContract(unittest.TestCase):
         rospy.ServiceProxy(ACTION + "/calibrate", Empty)()
         self.assertGreaterEqual((rospy.Time.now() - t0).to_sec(), duration)  # closed that long
         self.assertLess(max(self.joints.fingers()), 0.05)  # then opened
+        state, res = self.send(0.0, 100.0)  # percent is measured from the zero it recorded
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertLessEqual(res.position, 3.0)
+        state, res = self.send(100.0, 100.0)
+        self.assertGreater(res.position, 97.0)
 
     def test_08_new_goal_preempts(self):
         self.send(100.0, 100.0)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """Interface B (noetic-era driver): names, radians, feedback, the 3 s rule."""
+import math
 import unittest
 
 import rospy
@@ -77,6 +78,19 @@ class NoeticContract(unittest.TestCase):
         self.assertLess(late, 3.2, "abort %.2f s after the goal's first feedback" % late)
         self.assertGreater(len(feedback), 5)  # feedback while moving
         self.assertGreater(res.position, OPEN + 0.3)
+
+    def test_5_malformed_goals_are_rejected_with_the_reason_and_the_measured_position(self):
+        self.send(OPEN, 1.0)
+        for bad in ((math.nan, 1.0), (0.0, math.inf), (-math.inf, 0.5)):
+            state, res, _ = self.send(*bad)
+            self.assertEqual(state, GoalStatus.ABORTED)
+            self.assertIn("finite", self.client.get_goal_status_text())
+            # where the fingers are, in B's radians: open, on the calibrated stroke
+            self.assertAlmostEqual(res.position, OPEN, delta=0.1)
+            self.assertFalse(res.reached_goal)
+        state, res, _ = self.send(-5.0, 2.0)  # out of range: clamped onto the stroke (open)
+        self.assertEqual(state, GoalStatus.SUCCEEDED)
+        self.assertAlmostEqual(res.position, OPEN, delta=0.1)
 
     def test_4_topic_goal_as_the_shipped_shell_scripts_do(self):
         pub = rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal, queue_size=1,
