@@ -5,6 +5,8 @@ limit of 500, 4 s) and records where it stopped as zero; percent is measured fro
 there to the open stops (DRV). These run the Simulation the node runs, with the
 driver's own rules of each interface.
 """
+import contextlib
+
 import pytest
 
 from sake_sim import backends
@@ -24,8 +26,9 @@ SETTLE = 1.0
 
 
 def simulation(engine, interface="driver", model="boxes"):
-    return Simulation({"main": [1]}, engine=engine, interface=interface, model=model,
-                      scene=scene_for("empty"))
+    """The node's Simulation in free air, closed when the ``with`` block ends."""
+    return contextlib.closing(Simulation({"main": [1]}, engine=engine, interface=interface, model=model,
+                      scene=scene_for("empty")))
 
 
 def run_goal(sim, goal, seconds=6.0):
@@ -51,8 +54,7 @@ def calibrate(sim):
 @pytest.mark.parametrize("interface", INTERFACES)
 @pytest.mark.parametrize("engine", ENGINES)
 def test_calibration_records_where_its_close_stopped_as_zero_then_opens(engine, interface):
-    sim = simulation(engine, interface)
-    try:
+    with simulation(engine, interface) as sim:
         g = sim.grippers["main"]
         g.driver.stroke = C.Stroke(1.0)  # a wrong zero, so the test sees it replaced
         zero = calibrate(sim)
@@ -60,34 +62,25 @@ def test_calibration_records_where_its_close_stopped_as_zero_then_opens(engine, 
                                      abs=P.CALIBRATED_ZERO_TOLERANCE)
         sim.run(SETTLE)  # interface B's open succeeds within 0.1 rad, still moving
         assert max(g.backend.joint_positions()) < OPEN_TOLERANCE  # opened after it
-    finally:
-        sim.close()
 
 
 @pytest.mark.parametrize("model", ["mesh", "raw-mesh"])
 @pytest.mark.parametrize("engine", ENGINES)
 def test_the_mesh_models_calibrate_to_their_table_zero(engine, model):
-    sim = simulation(engine, model=model)
-    try:
+    with simulation(engine, model=model) as sim:
         assert calibrate(sim) == pytest.approx(P.CALIBRATED_ZERO[(engine, model)],
                                                abs=P.CALIBRATED_ZERO_TOLERANCE)
-    finally:
-        sim.close()
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_an_uncalibrated_servo_starts_with_its_models_zero(engine):
-    sim = simulation(engine, model="mesh")
-    try:
+    with simulation(engine, model="mesh") as sim:
         assert sim.grippers["main"].stroke.zero == P.CALIBRATED_ZERO[(engine, "mesh")]
-    finally:
-        sim.close()
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_after_calibration_a_free_torque_close_reads_0_to_3_percent_and_100_opens(engine):
-    sim = simulation(engine)
-    try:
+    with simulation(engine) as sim:
         calibrate(sim)
         g = sim.grippers["main"]
         closed = run_goal(sim, Goal.from_percent(0.0, 100.0))
@@ -96,28 +89,22 @@ def test_after_calibration_a_free_torque_close_reads_0_to_3_percent_and_100_open
         opened = run_goal(sim, Goal.from_percent(100.0, 100.0))
         assert opened.reached_goal and g.stroke.percent(opened.closure) > 97.0
         assert max(abs(q) for q in g.backend.joint_positions()) < OPEN_TOLERANCE
-    finally:
-        sim.close()
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_position_goals_in_free_air_end_within_the_drivers_tolerance(engine):
-    sim = simulation(engine)
-    try:
+    with simulation(engine) as sim:
         g = sim.grippers["main"]
         for percent in (10.0, 30.0, 50.0, 70.0, 90.0):
             r = run_goal(sim, Goal.from_percent(percent, 100.0))
             assert r.reached_goal, percent
             assert g.stroke.percent(r.closure) == pytest.approx(
                 percent, abs=100.0 * P.REACHED_TOLERANCE / g.stroke.zero), percent
-    finally:
-        sim.close()
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_interface_b_reads_its_closed_angle_at_the_zero(engine):
-    sim = simulation(engine, "noetic")
-    try:
+    with simulation(engine, "noetic") as sim:
         g = sim.grippers["main"]
         r = run_goal(sim, Goal.from_noetic(P.NOETIC_CLOSED, 1.0))
         assert r.outcome is Outcome.SUCCEEDED  # within 0.1 rad of 0.27: the zero is reachable
@@ -127,5 +114,3 @@ def test_interface_b_reads_its_closed_angle_at_the_zero(engine):
         assert r.outcome is Outcome.SUCCEEDED
         sim.run(SETTLE)
         assert max(abs(q) for q in g.backend.joint_positions()) < OPEN_TOLERANCE
-    finally:
-        sim.close()

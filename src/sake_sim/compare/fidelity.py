@@ -61,8 +61,13 @@ def _controller(engine, scene, **options):
 
 def _close(c, effort=100.0, timeout=P.DRIVER_MOTION_TIMEOUT + 0.5):
     """A torque-mode close at ``effort`` %; runs until the driver reports. Returns the report."""
+    return _goal(c, Goal.from_percent(0.0, effort), timeout)
+
+
+def _goal(c, goal, timeout=P.DRIVER_MOTION_TIMEOUT + 0.5):
+    """Runs ``goal`` until the driver reports it; returns the report (None on a timeout)."""
     c.reports.clear()
-    c.command(Goal.from_percent(0.0, effort))
+    c.command(goal)
     t0 = c.backend.time
     while not c.reports and c.backend.time - t0 < timeout:
         c.step()
@@ -95,13 +100,6 @@ def free_close(engine, seconds=1.5, **options):
 PERCENT_GOALS = (10.0, 30.0, 50.0, 70.0, 90.0)
 
 
-def _until_report(c, timeout=P.DRIVER_MOTION_TIMEOUT + 0.5):
-    t0 = c.backend.time
-    while not c.reports and c.backend.time - t0 < timeout:
-        c.step()
-    return c.reports[-1] if c.reports else None
-
-
 def percent_map(engine, goals=PERCENT_GOALS, **options):
     """Percent as a user compares it with the hardware, after the driver's calibration.
 
@@ -115,15 +113,11 @@ def percent_map(engine, goals=PERCENT_GOALS, **options):
         c.step()
     stroke = c.driver.stroke
     closed = _close(c)
-    c.reports.clear()
-    c.command(Goal.from_percent(100.0, 100.0))
-    _until_report(c)
+    _goal(c, Goal.from_percent(100.0, 100.0))
     open_joint = max(abs(q) for q in b.joint_positions())
     errors, reached = [], True
     for goal in goals:
-        c.reports.clear()
-        c.command(Goal.from_percent(goal, 100.0))
-        r = _until_report(c)
+        r = _goal(c, Goal.from_percent(goal, 100.0))
         reached = reached and r is not None and r.reached_goal
         errors.append(abs(stroke.percent(c.tendon) - goal))
     b.close()

@@ -82,10 +82,6 @@ class GripperController:
         """The tendon closure over its range, 0 (open) .. 1 (every joint on its stop)."""
         return self.tendon / P.CLOSURE_MAX
 
-    def opening(self):
-        """The servo's reading: its opening on the calibrated stroke, 0 (the zero) .. 1 (open)."""
-        return self.driver.stroke.opening(self.tendon)
-
     @property
     def tendon(self):
         """The closure the servo reads, rad."""
@@ -215,8 +211,9 @@ class GripperController:
 
 
 def reference_speed(torque):
-    """Top speed of the servo's reference for a move whose PWM is capped at ``torque`` (N m
-    of stall torque, Setpoint.pwm), rad/s of closure: the motor's no-load speed at that PWM (a DC motor's no-load speed scales
+    """Top speed of the servo's reference for a move whose PWM is capped at ``torque``
+    (N m of stall torque, Setpoint.pwm), rad/s of closure: the motor's no-load speed at
+    that PWM (a DC motor's no-load speed scales
     with its voltage, HW's 63 rpm at full PWM), carried to the closure. The springs'
     droop of the motor's speed (a few per cent) is left to the loop's P and I terms."""
     return max(motor_command(abs(torque))[0], MIN_REFERENCE_SPEED)
