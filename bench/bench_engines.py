@@ -24,7 +24,7 @@ compare.trial.run_trial, which also reads contacts and poses for its metrics)
 give the real-time factor, and the same episodes' sim time over the time spent in
 the engine's own step calls alone (timed around each call) the most any stack on
 this engine could reach here: the engine's ceiling. Prints a Markdown table;
-figures go into the README.
+figures go into docs/speed.md.
 
     python bench/bench_engines.py [--rounds 21] [--steps 1000] [--episodes 3] [--model mesh]
         [--mount iiwa]

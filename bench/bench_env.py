@@ -6,7 +6,7 @@ For each engine, whole episodes of the four-parameter policy at the centre of it
 around env.step only (reset excluded, reported apart), interleaved with the comparison's
 own trial (compare.trial.run_trial) in the same session as the reference of the bare
 stack's speed on this shared machine. Medians over the episodes. Prints a Markdown
-table; figures go into the README.
+table; figures go into docs/speed.md.
 
     python bench/bench_env.py [--episodes 5] [--mount gantry|lift]
 

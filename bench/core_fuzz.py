@@ -1,4 +1,4 @@
-"""Unpaced soak and goal fuzz of the simulation core (issue 13), no ROS (bench/soak.py is
+"""Unpaced soak and goal fuzz of the simulation core, no ROS (bench/soak.py is
 the same through ROS).
 
     python bench/core_fuzz.py soak --minutes 16 --engine bullet --interface driver

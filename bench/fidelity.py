@@ -5,7 +5,7 @@ Runs the trials of ``sake_sim.compare.fidelity`` on each engine with the
 driver's own semantics (a close at effort 100, then its min(13 %, effort)
 holding torque) and prints a Markdown table: each figure beside the real
 gripper's (HW: SAKE's product table, the servo's data sheet) and SAKE's MuJoCo
-model's where HW gives one, with issue 12's target; writes the same rows to a CSV.
+model's where HW gives one, with its target; writes the same rows to a CSV.
 
     python bench/fidelity.py [--csv docs/fidelity.csv] [--engines bullet dart]
 """

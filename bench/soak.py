@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Soak and goal fuzz of the simulator through ROS (issue 13): its own master and
+"""Soak and goal fuzz of the simulator through ROS: its own master and
 roslaunch on loopback, unpaced (real_time_factor:=0), real actionlib clients.
 
     python bench/soak.py soak --minutes 16 --engine bullet --interface driver

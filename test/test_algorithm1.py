@@ -126,7 +126,7 @@ def test_targets_stay_within_the_joint_limits():
     assert tip == P.JOINT_UPPER
 
 
-def test_a_tip_held_off_its_stop_lets_the_base_open():  # issue 13: the finger never reopened
+def test_a_tip_held_off_its_stop_lets_the_base_open():  # else the finger never reopens
     f = closing_finger()
     f.step(0.5, 0.5, 0.0, True, False)
     f.step(1.5, 0.5, 1.0, True, False)

@@ -55,7 +55,7 @@ def test_position_goal_reaches_its_target_within_limits(engine):
 def test_the_mesh_model_reaches_a_50_percent_goal_in_free_air(engine):
     """The box fingers' straight tips met early, and goals below ~55 % stalled in
     free air on Bullet; SAKE's curved fingers reach 50 % within the driver's
-    tolerance on both engines (issue 11), and come to rest there (the motor's speed
+    tolerance on both engines, and come to rest there (the motor's speed
     under the springs: no limit cycle)."""
     b = backends.create(engine, model="mesh")
     b.load(scene_for("empty"))
@@ -80,7 +80,7 @@ def test_the_mesh_fingers_close_on_the_wide_coffee_can_from_above(engine):
     """The palm 5 mm above the 102 mm can: a base sensor fires on the can's top at
     ~0.1 rad and its tip curls past the rim to its closed stop without touching the
     can. Algorithm 1's second addition then closes the base on (the press), and both
-    fingers grip the can (issue 11: the comparison held 4/20 on Bullet before). Fails
+    fingers grip the can (without it the comparison held 4/20 on Bullet). Fails
     on both engines without it."""
     b = backends.create(engine, model="mesh")
     b.load(scene_for("coffee_can", position_noise=0.01))

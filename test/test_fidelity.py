@@ -1,4 +1,4 @@
-"""Issue 12's targets, from short runs of bench/fidelity.py's own trials (physics outcomes only).
+"""The fidelity targets, from short runs of bench/fidelity.py's own trials (physics outcomes only).
 
 The real gripper's figures (HW): 35 N grip force; 5 kg wrapped and 2.5 kg pinched on a
 90 mm pipe, under the driver's 13 % holding torque (DRV).
@@ -60,7 +60,7 @@ def test_a_pinched_20_kg_pipe_is_not_held(engine):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_the_mustard_bottle_is_held(engine):
     """Held through the lift at the driver's holding torque (0/3 before the gear train),
-    and still (issue 12: jitter <= 0.01 rad/s). On Bullet the bottle rocked between the
+    and still (jitter <= 0.01 rad/s). On Bullet the bottle rocked between the
     four motors at their torque limits (0.076 rad/s) until the fingers got their joints'
     damping (params.JOINT_DAMPING)."""
     r = F.hold_jitter(engine, "mustard_bottle", seconds=2.0)

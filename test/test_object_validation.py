@@ -1,4 +1,4 @@
-"""Issue 13: object files are checked at load (file and field named), and at run time a
+"""Object files are checked at load (file and field named), and at run time a
 thrown or vanished object is a divergence, recovered like the joints' (real engines)."""
 import math
 
@@ -75,7 +75,7 @@ def test_a_vanished_object_is_a_divergence_and_the_world_is_reset(engine, where)
 
 @pytest.mark.parametrize("engine", ["bullet", "dart"])
 def test_a_knocked_over_can_stops_rolling(engine):
-    """Rolling resistance (issue 13: a rolling can went 57-105 m on Bullet)."""
+    """Rolling resistance (without it a rolling can goes 57-105 m on Bullet)."""
     sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for("soup_can"))
     try:
         b = sim.grippers["main"].backend

@@ -1,4 +1,4 @@
-"""Property (issue 13): from any state a client can reach, an open goal opens the fingers
+"""Property: from any state a client can reach, an open goal opens the fingers
 unless an object physically blocks them; on both engines and both rule sets.
 
 Random sequences of goals, cancels, lifts and calibrations (hypothesis's stateful

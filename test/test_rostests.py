@@ -16,9 +16,9 @@ TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test",
 #: fast, yet the same on any host. The clients' bounds are in sim time (a result within
 #: 5 s, a cancel before a 7 s close ends) and what they wait for takes wall time (a
 #: connection, a callback in a client busy with joint_states and /clock); unpaced, sim
-#: time ran 70-100x on session 15's host, twice sessions 4-14's, and a 5 s bound was
+#: time has run 70-100x on fast hosts, twice slower ones', and a 5 s bound was then
 #: 50 ms of wall time: driver_contract's test_10 and the divergence test failed in clean
-#: clones there. At 20x, about what those sessions' host reached unpaced (the lift
+#: clones there. At 20x, about what a slow host reaches unpaced (the lift
 #: through ROS at 17-32x, bench_ros.py), 5 s of sim is 250 ms.
 PACE = 20.0
 
@@ -43,6 +43,6 @@ def test_rostest(launch):
                           timeout=400)
     out = proc.stdout
     # rostest says SUCCESS with "TESTS: 0" when the node under test died before the
-    # test node reported (issue 13's divergence): that is a failure.
+    # test node reported (a divergence that killed it): that is a failure.
     assert proc.returncode == 0 and "RESULT: SUCCESS" in out, out[-6000:]
     assert " * TESTS: 0" not in out, out[-6000:]

@@ -1,4 +1,4 @@
-"""Issue 13 on the simulation core (real engines): overlapping calibrations, divergence
+"""Reliability of the simulation core (real engines): overlapping calibrations, divergence
 recovery, reset_world, the lift's floor and stall."""
 
 import pytest

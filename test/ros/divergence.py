@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 13 through a real master: a divergence (the object thrown at 900 m/s) ends the
+"""Divergence recovery through a real master: a divergence (the object thrown at 900 m/s) ends the
 goal in flight ABORTED with the cause, /diagnostics goes to ERROR with it, the world is
 reset, sim time runs on, and the node keeps serving."""
 import unittest

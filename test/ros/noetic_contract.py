@@ -10,12 +10,16 @@ from control_msgs.msg import (GripperCommand, GripperCommandActionFeedback,
                               GripperCommandActionGoal, GripperCommandActionResult,
                               GripperCommandGoal)
 from std_srvs.srv import Empty
+from tf2_msgs.msg import TFMessage
 
 from rostest_helpers import JointWatcher, action_client
 
 NS = "/ezgripper_single_mount"
 ACTION = NS + "/ezgripper_controller/gripper_cmd"
 CLOSED, OPEN = 0.27, -1.5707
+FINGER_JOINTS = ["left_ezgripper_knuckle_palm_L1_1", "left_ezgripper_knuckle_L1_L2_1",
+                 "left_ezgripper_knuckle_palm_L1_2", "left_ezgripper_knuckle_L1_L2_2"]
+BASE_LINK = "left_ezgripper_finger_L1_1"
 
 
 class NoeticContract(unittest.TestCase):
@@ -91,6 +95,31 @@ class NoeticContract(unittest.TestCase):
         state, res, _ = self.send(-5.0, 2.0)  # out of range: clamped onto the stroke (open)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         self.assertAlmostEqual(res.position, OPEN, delta=0.1)
+
+    def test_6_the_fingers_tf_follows_the_goals_through_robot_state_publisher(self):
+        """B's driver publishes its one knuckle joint; robot_state_publisher reads
+        /joint_states, which carries every joint of the model on both interfaces."""
+        full = JointWatcher("/joint_states")
+        self.assertTrue(set(FINGER_JOINTS) <= set(full.wait().name))
+        self.send(OPEN, 1.0)
+        opened = self.base_link_tf()
+        self.send(CLOSED, 1.0)  # the soup can stops the fingers: ABORTED after 3 s
+        closed = self.base_link_tf()
+        turned = abs(opened.w * closed.w + opened.x * closed.x + opened.y * closed.y
+                     + opened.z * closed.z)
+        self.assertLess(turned, math.cos(0.2 / 2))  # the base link turned > 0.2 rad
+        self.send(OPEN, 1.0)
+
+    def base_link_tf(self):
+        """The newest rotation of finger 1's base link on /tf, sent after now."""
+        now = rospy.Time.now()
+        end = now + rospy.Duration(10.0)
+        while rospy.Time.now() < end:
+            msg = rospy.wait_for_message("/tf", TFMessage, 10)
+            for t in msg.transforms:
+                if t.child_frame_id == BASE_LINK and t.header.stamp >= now:
+                    return t.transform.rotation
+        raise AssertionError("no tf of %s from robot_state_publisher" % BASE_LINK)
 
     def test_4_topic_goal_as_the_shipped_shell_scripts_do(self):
         pub = rospy.Publisher(ACTION + "/goal", GripperCommandActionGoal, queue_size=1,

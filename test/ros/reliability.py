@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 13 through a real master: every service call returns, every goal ends, a
+"""Reliability through a real master: every service call returns, every goal ends, a
 wall-clock stamp does not block later goals, rejected goals report the measured
 position, actionlib logs no uninitialized-handle errors, the node survives DART."""
 import math
@@ -62,9 +62,23 @@ class Reliability(unittest.TestCase):
         self.assertEqual(state, GoalStatus.SUCCEEDED)  # was RECALLED before the fix
         state, _ = self.send(50.0, 100.0)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
-        warned = [l.msg for l in self.logs if "is it using /use_sim_time?" in l.msg]
+        warned = [l.msg for l in self.logs if "goal from" in l.msg
+                  and "is it using /use_sim_time?" in l.msg]
         self.assertEqual(len(warned), 1, warned)
         self.assertIn("/reliability", warned[0])
+
+    def test_7_a_future_stamped_cancel_does_not_shut_out_later_goals(self):
+        """actionlib recalls every goal stamped before the newest cancel's stamp: a cancel
+        stamped in 2027 (rostopic pub's GoalID on wall time) would recall every goal."""
+        cancel = connected(rospy.Publisher(ACTION + "/cancel", GoalID, queue_size=1))
+        cancel.publish(GoalID(stamp=rospy.Time(1800000000), id="x"))
+        rospy.sleep(1.0)
+        for position in (100.0, 50.0, 100.0):
+            state, _ = self.send(position, 100.0)
+            self.assertEqual(state, GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        warned = [l.msg for l in self.logs if "cancel from" in l.msg
+                  and "is it using /use_sim_time?" in l.msg]
+        self.assertEqual(len(warned), 1, warned)
 
     def test_3_a_rejected_goal_reports_the_measured_position(self):
         self.send(100.0, 100.0)

@@ -61,8 +61,7 @@ def connected(publisher, timeout=30.0):
     """Waits (wall clock) until ``publisher`` has a subscriber, and returns it. A
     publisher's connection is made after it is created; against an unpaced simulator a
     message sent before (latched) came a second of sim time late, and the lift of
-    grasp_sequence had not started when the test looked (two clean-clone CI runs, in
-    sessions 10 and 11)."""
+    grasp_sequence had not started when the test looked (seen in clean-clone CI runs)."""
     end = time.monotonic() + timeout
     while publisher.get_num_connections() == 0:
         if time.monotonic() > end:

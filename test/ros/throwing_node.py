@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The simulator node (interface A, DART) plus a test-only service that throws the
 scene's object at 900 m/s: a real divergence, found by the backend's object check, for
-the recovery test of issue 13 (nothing in the simulator itself is patched)."""
+the divergence recovery test (nothing in the simulator itself is patched)."""
 import rospy
 from std_srvs.srv import Empty, EmptyResponse
 

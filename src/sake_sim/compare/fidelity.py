@@ -6,7 +6,7 @@ effort, then the driver's holding torque min(13 %, effort)) and returns what
 it measured, in SI units. ``bench/fidelity.py`` prints them beside SAKE's
 figures (HW: 35 N grip force; 5 kg enveloping and 2.5 kg pinch payload on a
 90 mm pipe; a full no-load stroke in about 0.58 s) and
-``test/test_fidelity.py`` asserts the targets of issue 12 on short runs.
+``test/test_fidelity.py`` asserts their targets on short runs.
 """
 import math
 
@@ -18,18 +18,20 @@ from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
 from sake_sim.scenes.objects import PALM_DEPTH, ObjectSpec, Scene, scene_for
 
-#: A joint slower than this is still, rad/s (issue 12's "still").
+#: A joint slower than this is still, rad/s. CHOSEN: well under the servo's jitter target.
 STILL_SPEED = 0.02
-#: The fixed box of the grip-force figure: 60 mm across the fingers (world y). HW/issue 12.
+#: The fixed box of the grip-force figure: 60 mm across the fingers (world y). CHOSEN:
+#: mid-range of the 145 mm grasp width (HW).
 GRIP_BOX = ObjectSpec("grip_box", "box", (0.06, 0.06, 0.06), 1.0, fixed=True)
 #: SAKE's payload figures are for a 90 mm pipe (HW); 200 mm long, lying across the fingers.
 PIPE_DIAMETER = 0.09
 PIPE_LENGTH = 0.2
-#: Pinch: the palm this much higher than for the wrap (issue 12).
+#: Pinch: the palm this much higher than for the wrap, so that only the tips reach the
+#: pipe. CHOSEN.
 PINCH_RAISE = 0.04
 PAYLOAD_LIFT = 0.10  # m
 PAYLOAD_HOLD = 3.0  # s
-#: A payload is held when it slipped less than this relative to the palm. Issue 12.
+#: A payload is held when it slipped less than this relative to the palm. CHOSEN.
 PAYLOAD_SLIP = 0.01  # m
 #: The pipe lies along world x: a quarter turn about y takes its axis (z) there.
 _ALONG_X = (0.0, math.sin(math.pi / 4), 0.0, math.cos(math.pi / 4))

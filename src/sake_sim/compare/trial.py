@@ -17,9 +17,9 @@ from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.mounts import DEFAULT_MOUNT
 from sake_sim.scenes.objects import scene_for
 
-LIFT_HEIGHT = 0.10  # m, the lift of the paper's sequence (issue 4)
+LIFT_HEIGHT = 0.10  # m, the lift of the paper's sequence. CHOSEN: clear of the floor
 #: s, the lifted hold; the object's creep relative to the palm is measured over it.
-#: CHOSEN (issue 11): 10 s shows slow slip (up to 22 mm on the box model) that 2 s hid.
+#: CHOSEN: 10 s shows slow slip (up to 22 mm on the box model) that 2 s hid.
 HOLD_TIME = 10.0
 #: Seeded random turn of the object about z, rad (uniform within +-). CHOSEN: an object
 #: set down by eye under the gripper, as the +-1 cm position offset.

@@ -113,8 +113,8 @@ class FingerUnderactuation:
                 if tip_angle - self.tip > P.TIP_PUSHED_TOLERANCE:
                     # A tip held closed off its target (resting on an object, or short of
                     # the tolerance above its stop): the tendon's slack goes to the base,
-                    # which opens by what the tip cannot (issue 13: held at its target,
-                    # the base never opened and the finger stayed closed).
+                    # which opens by what the tip cannot (held at its target, the base
+                    # would never open and the finger would stay closed).
                     self.base = min(self.base, _clip((new_pos - _WT * tip_angle) / _WB))
                 self.phase = "open_tip"
             return self.base, self.tip

@@ -93,7 +93,7 @@ FLOOR_FRICTION = 0.6
 #: resistance" lists c = 0.001-0.002 for steel wheels on rails and 0.010-0.015 for car
 #: tyres on concrete. CHOSEN c = 0.01 (a tin can or ball on a table is neither rigid
 #: steel on steel nor a tyre) on the soup can's radius (33 mm): b = 0.33 mm. Without
-#: it, a knocked-over can rolled 57-105 m on Bullet (issue 13).
+#: it, a knocked-over can rolls 57-105 m on Bullet.
 OBJECT_ROLLING_FRICTION = 0.01 * 0.033
 #: Spinning (torsional) resistance about the contact normal, m. CHOSEN: the same lever.
 OBJECT_SPINNING_FRICTION = OBJECT_ROLLING_FRICTION

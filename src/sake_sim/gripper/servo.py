@@ -62,7 +62,7 @@ class GearTrain:
     cannot drive the gears back inside the band. Stuck, it holds that torque, up
     to |tau| / SERVO_BACKDRIVE_EFFICIENCY (the stuck band). (Sticking only once the
     tendon stood still lost pinches whose fingers still slid when the driver
-    dropped its torque: issue 12.) It drives again as soon as the motor's torque reaches what it
+    dropped its torque.) It drives again as soon as the motor's torque reaches what it
     holds (a new, stronger command), or once the load has stayed below the motor's
     torque for GEAR_RELEASE_PERIODS (the fingers move on freely: the object is gone).
     """

@@ -17,14 +17,14 @@ from sake_sim.model import decompose
 
 #: Gripper models by name; each resolves to its URDF in build_urdf.sim_urdf.
 MODELS = ("boxes", "mesh", "raw-mesh")
-#: CHOSEN by measurement (issue 11: the mesh model was to become the default if it
-#: grasped at least as well as boxes on both engines): at the default grasp height
+#: CHOSEN by measurement (the mesh model would be the default if it grasped at least
+#: as well as boxes on both engines): at the default grasp height
 #: (palm 5 mm above the top; 5 objects x 10 seeds) the mesh model held 23/50 on
 #: Bullet against the boxes' 38/50 (39/50 against 36/50 on DART): its tips, whose
 #: inner faces slope away, curl past the rim of the wide coffee can without
 #: touching it. See urdf/README.md. Since Algorithm 1 presses when a tip reaches its
 #: stop beyond a sensor-stopped base (its addition 2) the mesh model holds the coffee
-#: can too (20/20 at 5 mm on both engines), and since session 11 DART holds every
+#: can too (20/20 at 5 mm on both engines), and DART holds every
 #: object with it (box-shaped ones collide as meshes there: they ran at 0.1x real time
 #: with 11 mm of penetration), but it costs 1.4-2.2x the time per step: boxes stay the
 #: default.

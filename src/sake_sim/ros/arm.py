@@ -17,7 +17,6 @@ violation ABORTS with PATH_TOLERANCE_VIOLATED and the arm holds; at the end the
 goal SUCCEEDS within its goal tolerance or ABORTS with GOAL_TOLERANCE_VIOLATED
 after goal_time_tolerance.
 """
-import types
 
 import actionlib
 import rospy
@@ -25,6 +24,7 @@ from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryR
 
 from sake_sim.mounts import iiwa
 from sake_sim.mounts import joint_trajectory as JT
+from sake_sim.ros.goal_guard import GoalGuard
 
 CONTROLLER = "/%s/PositionJointInterface_trajectory_controller" % iiwa.ROBOT
 ACTION = CONTROLLER + "/follow_joint_trajectory"
@@ -36,12 +36,12 @@ STATE_RATE = 50.0
 class ArmEndpoint:
     """The FollowJointTrajectory server and state topic of one gripper's arm."""
 
-    def __init__(self, gripper, guard_class):
+    def __init__(self, gripper):
         self.gripper = gripper
         self.server = actionlib.ActionServer(ACTION, FollowJointTrajectoryAction,
                                              goal_cb=self.on_goal, cancel_cb=self.on_cancel,
                                              auto_start=False)
-        self.guard = guard_class(types.SimpleNamespace(action_server=self.server), ACTION)
+        self.guard = GoalGuard(self.server, ACTION)
         self._active = None  # (goal handle, JT.Execution)
         self._following = None  # the Mount the running goal drives
 

@@ -48,6 +48,7 @@ from sake_sim.mounts import iiwa
 from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer, Pause
 from sake_sim.ros import arm as arm_ros
+from sake_sim.ros.goal_guard import GoalGuard
 from sake_sim.ros import interface, publishing, relay, visuals
 from sake_sim.ros.status import StatusTicker
 from sake_sim.scenes import objects
@@ -75,9 +76,6 @@ SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
 #: /diagnostics reports a recovered divergence as ERROR for this long, s of sim time.
 #: CHOSEN: five of the 1 Hz messages, so a monitor sampling them cannot miss it.
 FAULT_REPORT_PERIOD = 5.0
-#: A goal stamped further than this ahead of sim time is re-stamped, s. CHOSEN: far
-#: above a client's clock skew on one machine; a wall-clock stamp is ~1.7e9 s ahead.
-FUTURE_STAMP_TOLERANCE = 1.0
 #: The interpreter's thread switch interval in the node, s (Python's default: 5 ms).
 #: Unpaced, the physics thread never waits (ros/publishing.py), so the node's other
 #: threads (goals, cancels, services) get the interpreter when they have waited this
@@ -102,60 +100,6 @@ def root_transform(backend, stamp):
         backend.root_position)
     t.transform.rotation.w = 1.0
     return t
-
-
-class GoalGuard:
-    """Two hooks on actionlib's ActionServer (the SimpleActionServer's lower half).
-
-    * A goal stamped in the future (a client on wall time while the node runs on
-      /use_sim_time) is re-stamped with the current sim time before the
-      SimpleActionServer orders goals by stamp: left as it is, every later goal
-      with a sim-time stamp was older and got RECALLED until sim time caught up.
-      Warned once per client.
-    * A cancel of an unknown goal id leaves a goal-less placeholder in the server's
-      status list; every later cancel-all walked it and made actionlib log "Attempt
-      to get a goal id on an uninitialized ServerGoalHandle" (its debug line reads
-      the id before checking the handle). Placeholders are already RECALLING, so
-      later cancels skip them.
-    """
-
-    def __init__(self, server, base):
-        self.base = base
-        self.action_server = a = server.action_server
-        self.warned = set()
-        self._goal_cb, self._cancel_cb = a.internal_goal_callback, a.internal_cancel_callback
-        # ActionServer.initialize() subscribes with these attributes at start()
-        a.internal_goal_callback = self.on_goal
-        a.internal_cancel_callback = self.on_cancel
-
-    def on_goal(self, goal):
-        now = rospy.Time.now()
-        stamp = goal.goal_id.stamp
-        if stamp.to_sec() > now.to_sec() + FUTURE_STAMP_TOLERANCE:
-            caller = getattr(goal, "_connection_header", {}).get("callerid", "unknown")
-            if caller not in self.warned:
-                self.warned.add(caller)
-                rospy.logwarn("%s: goal from %s stamped %.1f s, %.1f s ahead of sim time: "
-                              "is it using /use_sim_time? Its goals are re-stamped with the "
-                              "sim time on arrival (warned once per client)",
-                              self.base, caller, stamp.to_sec(), stamp.to_sec() - now.to_sec())
-            goal.goal_id.stamp = now
-        self._goal_cb(goal)
-
-    def on_cancel(self, goal_id):
-        a = self.action_server
-        with a.lock:
-            placeholders = [st for st in a.status_list if st.goal is None]
-            if not placeholders:
-                return self._cancel_cb(goal_id)
-            known = {st.status.goal_id.id for st in placeholders}
-            a.status_list[:] = [st for st in a.status_list if st.goal is not None]
-            try:
-                self._cancel_cb(goal_id)
-            finally:
-                added = [st for st in a.status_list
-                         if st.goal is None and st.status.goal_id.id in known]
-                a.status_list[:] = [st for st in a.status_list if st not in added] + placeholders
 
 
 #: How long a finished goal stays in the action's status list, s of sim time (actionlib's
@@ -184,7 +128,7 @@ class GripperEndpoint:
         rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
         rospy.Subscriber(base + "/palm", Point, self.on_palm, queue_size=1)
         self.calibrate_srv = rospy.Service(base + "/calibrate", Empty, self.on_calibrate)
-        self.guard = GoalGuard(self.server, base)
+        self.guard = GoalGuard(self.server.action_server, base)
 
     def start(self):
         self.server.start()
@@ -365,28 +309,29 @@ class SimNode:
             if len(self.endpoints) > 1:
                 raise ValueError("mount iiwa carries one gripper; ~grippers names %d"
                                  % len(self.endpoints))
-            self.arms = [arm_ros.ArmEndpoint(g, GoalGuard) for g in self.sim.grippers.values()]
+            self.arms = [arm_ros.ArmEndpoint(g) for g in self.sim.grippers.values()]
         self.several = len(self.endpoints) > 1
         # The topics published every period go out through the relay process
         # (ros/relay.py): /clock, the joint states, the objects' poses, the arm's state.
         channels = [relay.Channel("clock", "/clock")]
         self._clock_channel = 0
         self._joint_channels = {}
-        if self.interface == "noetic":
+        if self.interface == "noetic":  # B's driver's own one-joint topic per gripper
             for ep in self.endpoints:
                 self._joint_channels[ep.gripper.name] = len(channels)
                 channels.append(relay.Channel(
                     "joints", "/%s/joint_states" % self.ns[ep.gripper.name],
                     names=[interface.NOETIC_JOINT], fields=("position",)))
-        else:
-            names_all = []
-            for ep in self.endpoints:
-                prefix = ep.gripper.name + "/" if self.several else ""
-                names_all += [prefix + n for n in names.FINGER_JOINTS
-                              + ep.gripper.backend.mount_joints]
-            self._joint_channels[None] = len(channels)
-            channels.append(relay.Channel("joints", rospy.resolve_name("joint_states"),
-                                          names=names_all))
+        # Every joint of the model on /joint_states, on both interfaces: what
+        # robot_state_publisher (and RViz, MoveIt) read the fingers' tf from.
+        names_all = []
+        for ep in self.endpoints:
+            prefix = ep.gripper.name + "/" if self.several else ""
+            names_all += [prefix + n for n in names.FINGER_JOINTS
+                          + ep.gripper.backend.mount_joints]
+        self._joint_channels[None] = len(channels)
+        channels.append(relay.Channel("joints", rospy.resolve_name("joint_states"),
+                                      names=names_all))
         self._object_channels = []
         for ep in self.endpoints:
             for name in ep.objects:
@@ -630,13 +575,11 @@ class SimNode:
             if self.interface == "noetic":
                 present[self._joint_channels[g.name]] = interface.noetic_joint_positions(
                     C.tendon_closure(q), g.stroke)
-                continue
             joints.append((list(q) + list(mount_q), list(qd) + list(mount_qd),
                            list(tau) + [0.0] * len(mount_q)))
-        if self.interface != "noetic":
-            present[self._joint_channels[None]] = (
-                [v for p, _, _ in joints for v in p] + [v for _, w, _ in joints for v in w]
-                + [v for _, _, e in joints for v in e])
+        present[self._joint_channels[None]] = (
+            [v for p, _, _ in joints for v in p] + [v for _, w, _ in joints for v in w]
+            + [v for _, _, e in joints for v in e])
 
     def publish_performance(self):
         """The real-time factor and the engine's share since the last message, and the

@@ -46,7 +46,7 @@ from sake_sim.ros import publishing
 #: periods (20 ms of sim time; ~2 ms of wall unpaced): enough for the relay to take
 #: a period while the node steps the next, little enough that no client sees the
 #: world late (a relay 3 periods behind and skipping made the pick and place's
-#: clients wait and its episode 30-50 % longer in sim time, session 12).
+#: clients wait and its episode 30-50 % longer in sim time).
 MAX_AHEAD = 2
 #: Slots in the ring: more than MAX_AHEAD, so the node never writes a slot still read.
 SLOTS = 8

@@ -1,4 +1,4 @@
-"""Checks an object description before an engine sees it (issue 13).
+"""Checks an object description before an engine sees it.
 
 A NaN size, an infinite or negative mass or an inertia that is not positive
 definite does not make an engine refuse the file: Bullet then returns NaN poses
