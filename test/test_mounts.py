@@ -333,3 +333,43 @@ def test_a_speed_change_is_scaled_to_kukas_torques_and_an_unholdable_load_stops_
     b.time = iiwa.LOAD_PERIOD  # read again
     assert m._within_torque_limits(b.mount_home, jump) == [0.0] * 7
     assert "iiwa_joint_4 needs" in m.overload and "over KUKA's 176 N m" in m.overload
+
+
+def test_after_an_overload_stop_a_motion_that_gives_way_runs_and_one_that_pushes_stops():
+    b = _StubArm(((0.0, 0.0, -2000.0), (0.0, 0.0, 0.0)))  # 200 kg at the flange
+    m = iiwa.IiwaMount(b)
+    jump = [0.0, -1.4, 0.0, 0.0, 0.0, 0.0, 0.0]
+    assert m._within_torque_limits(b.mount_home, jump) == [0.0] * 7  # stopped
+    bias = m.dynamics.torques(b.mount_home, [0.0] * 7, [0.0] * 7, *b.load)
+    yielding = [-0.01 * (1 if t > 0 else -1) for t in bias]  # the load does work on it
+    m.overload = None  # a new goal (follow) clears it
+    assert m._within_torque_limits(b.mount_home, yielding) == yielding
+    assert m.overload is None
+    pushing = [-x for x in yielding]
+    assert m._within_torque_limits(b.mount_home, pushing) == [0.0] * 7
+    assert "needs" in m.overload
+
+
+def test_the_arm_pressed_into_the_can_stops_and_moves_back_out_on_the_next_goal(engine):
+    """A joint trajectory of +0.1 rad on every joint presses the palm into the can: its
+    load is over KUKA's torques, the motion stops (a collision stop); the next one, back
+    home, gives way to that load and runs; pressing in again stops again."""
+    from sake_sim.mounts import joint_trajectory as JT
+    b, c = make(engine, "iiwa", "soup_can")
+    c.run(0.2)
+    home = b.mount_positions()
+
+    def go(target):
+        c.mount.follow(JT.JointTrajectory(b.time, b.mount_positions(), (0.0,) * 7,
+                                          [JT.Point(1.0, tuple(target))]))
+        for _ in range(150):
+            c.step()
+            if c.mount.overload:
+                break
+        return c.mount.overload
+
+    assert "iiwa_joint_2 needs" in go([q + 0.1 for q in home])
+    assert go(home) is None
+    assert max(abs(a - h) for a, h in zip(b.mount_positions(), home)) < 1e-3
+    assert go([q + 0.1 for q in home]) is not None
+    b.close()

@@ -73,6 +73,14 @@ def home(scene, urdf_path):
     return q
 
 
+def _gives_way(velocities, bias):
+    """The motion yields to the load or stands: the load does no negative work on it.
+    The joints must push with ``bias`` to hold; the load pushes them with -bias, so its
+    power on the motion is -bias . velocities (a palm backing out of a contact: the
+    contact's force does work on it, whichever joints turn against their share)."""
+    return sum(v * b for v, b in zip(velocities, bias)) <= 0.0
+
+
 class IiwaMount(Mount):
     name = "iiwa"
 
@@ -88,6 +96,8 @@ class IiwaMount(Mount):
                                             massless=(PALM_LINK,))
         #: Why the arm stopped under a load its torque limits cannot hold; None if not.
         self.overload = None
+        #: The joints whose load stopped the arm, while it lasts (_within_torque_limits).
+        self._stopped_by = None
         q = backend.mount_positions()
         self._velocities = (0.0,) * len(q)  # what the last period commanded
         self._load, self._load_time = None, 0.0  # the flange's load, when it was read
@@ -215,7 +225,11 @@ class IiwaMount(Mount):
         """The period's velocities, their change from the last period's scaled down so
         that no joint needs more than KUKA's torque (the torque is affine in the
         acceleration: bias + M qdd); all zero, and ``overload`` set, when the bias
-        alone (gravity, the gripper's load, the motion's velocity terms) is over."""
+        alone (gravity, the gripper's load, the motion's velocity terms) is over: the
+        motion that met it ends, as the iiwa's collision stop ends it. A later motion
+        that gives way to that load runs (the arm stopped pressing the palm into an
+        object may move back out: the contact's load stays over the limits until it
+        does); one that pushes on against it stops as the first did."""
         now = self.backend.time
         if self._load is None or now - self._load_time >= LOAD_PERIOD - 1e-9:
             self._load, self._load_time = self.backend.flange_load(), now
@@ -232,10 +246,15 @@ class IiwaMount(Mount):
             self._torques = self.dynamics.torques(q, v0, qdd, force, torque)
         full = self._torques
         if all(-limit <= t <= limit for t, limit in zip(full, limits)):
+            self._stopped_by = None  # (the load that stopped the arm is gone)
             return v  # (one inverse dynamics a period, the usual case)
         bias = (self.dynamics.torques(q, v0, [0.0] * len(q), force, torque) if any(qdd)
                 else full)
-        if any(abs(b) > limit for b, limit in zip(bias, limits)):
+        over = [i for i, (b, limit) in enumerate(zip(bias, limits)) if abs(b) > limit]
+        if over and self._stopped_by is not None and _gives_way(v, bias):
+            return v  # a new motion that yields to the load that stopped the last one
+        if over:
+            self._stopped_by = tuple(over)
             worst = max(range(len(q)), key=lambda i: abs(bias[i]) / limits[i])
             self.overload = ("%s needs %.0f N m to hold, over KUKA's %.0f N m" % (
                 JOINTS[worst], abs(bias[worst]), limits[worst]))
