@@ -30,6 +30,22 @@ def test_a_second_calibration_joins_the_running_one(sim):
     assert first.is_set() and second.is_set()  # both callers return
 
 
+def test_a_calibration_a_goal_ended_returns_when_another_starts_before_the_next_period(sim):
+    """A goal preempts the calibration; a second calibrate call comes before the next
+    period has marked the first one ended: both callers return (the first used to wait
+    on an Event nothing would set)."""
+    g = sim.grippers["main"]
+    first = g.calibrate()
+    sim.run(0.2)
+    g.start(Goal.from_percent(50.0, 100.0))
+    second = g.calibrate()
+    for _ in range(int(3.0 / sim.period)):
+        if first.is_set() and second.is_set():
+            break
+        sim.step()
+    assert first.is_set() and second.is_set()
+
+
 def test_a_divergence_aborts_the_goal_resets_the_world_and_keeps_stepping(sim, monkeypatch):
     g = sim.grippers["main"]
     ticket = g.start(Goal.from_percent(0.0, 100.0))

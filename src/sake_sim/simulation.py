@@ -84,6 +84,10 @@ class SimGripper:
             c = self.controller
             if self._calibration is not None and c.driver.calibrating:
                 return self._calibration
+            if self._calibration is not None:
+                # A goal ended that calibration since the last period (its Event is set
+                # at the end of the next one): its callers return now, not never.
+                self._calibration.set()
             self._finish(c.driver.calibrate(self.backend.time, c.tendon))
             self._calibration = threading.Event()
             return self._calibration
