@@ -187,3 +187,43 @@ def test_mesh_triangles_are_the_urdfs_collision_mesh_in_its_link_frame():
     assert points.min(0) == pytest.approx((-0.01, -0.01, -0.005))
     assert points.max(0) == pytest.approx((0.01, 0.01, 0.015))
     assert mesh_triangles(os.path.join(ASSETS, "pipe_90mm.urdf")).shape == (0, 3, 3)
+
+
+def _scene_file(tmp_path, text):
+    path = tmp_path / "scene.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("objects:\n  - object: soup_can\n    position: [0.0, 0.0]\n"
+     "  - object: coffee_can\n    position: [0.07, 0.0]\n", "'soup_can' and 'coffee_can' overlap"),
+    ("objects:\n  - object: soup_can\n    position: [1000, 0]\n", "outside the world"),
+    ("table:\n  size: [0.4, 0.6, 0.2]\n  position: [0.0, 0.0]\n"
+     "objects:\n  - object: soup_can\n    position: [0.2, 0.0]\n", "on the table's edge"),
+    ("objects:\n  - object: cracker_box\n    position: [0.0, 0.0]\n    yaw: 1.57\n"
+     "  - object: soup_can\n    position: [0.0, 0.1]\n", "'cracker_box' and 'soup_can' overlap"),
+])
+def test_a_scene_whose_objects_stand_wrong_is_refused_naming_object_and_rule(tmp_path, text,
+                                                                              words):
+    with pytest.raises(ValueError, match=words):
+        load_scene(_scene_file(tmp_path, text))
+
+
+def test_objects_that_touch_or_stand_apart_on_and_beside_the_table_are_accepted(tmp_path):
+    scene = load_scene(_scene_file(tmp_path, (
+        "table:\n  size: [0.4, 0.6, 0.2]\n  position: [0.0, 0.0]\n"
+        "objects:\n  - object: soup_can\n    position: [0.0, 0.0]\n"
+        "  - object: soup_can\n    position: [0.066, 0.0]\n"        # touching
+        "  - object: cracker_box\n    position: [0.0, 0.2]\n"       # on the table
+        "  - object: tennis_ball\n    position: [0.4, 0.0]\n")))    # beside it, on the floor
+    assert len(scene.objects) == 4
+
+
+def test_a_urdf_link_with_collision_but_no_inertial_is_refused(tmp_path):
+    from sake_sim.scenes.validate import ObjectFileError, check_urdf
+    path = tmp_path / "no_inertial.urdf"
+    path.write_text('<robot name="x"><link name="body"><collision><geometry>'
+                    '<box size="0.05 0.05 0.05"/></geometry></collision></link></robot>')
+    with pytest.raises(ObjectFileError, match="'body'.*no <inertial>"):
+        check_urdf(str(path))

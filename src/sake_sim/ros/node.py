@@ -49,6 +49,7 @@ from sake_sim.model import build_urdf, geometry, names
 from sake_sim.pacing import Pacer, Pause
 from sake_sim.ros import arm as arm_ros
 from sake_sim.ros.goal_guard import GoalGuard
+from sake_sim.ros.repeats import RepeatedLog
 from sake_sim.ros import interface, publishing, relay, visuals
 from sake_sim.ros.status import StatusTicker
 from sake_sim.scenes import objects
@@ -76,6 +77,9 @@ SERVO_VOLTAGE = 12.0  # V, MX-64AR's nominal supply (HW)
 #: /diagnostics reports a recovered divergence as ERROR for this long, s of sim time.
 #: CHOSEN: five of the 1 Hz messages, so a monitor sampling them cannot miss it.
 FAULT_REPORT_PERIOD = 5.0
+#: A fault that recurs is logged once, then as a count at most this often, s of wall
+#: time. CHOSEN: a screenful of log a minute, at most.
+FAULT_LOG_PERIOD = 10.0
 #: The interpreter's thread switch interval in the node, s (Python's default: 5 ms).
 #: Unpaced, the physics thread never waits (ros/publishing.py), so the node's other
 #: threads (goals, cancels, services) get the interpreter when they have waited this
@@ -376,6 +380,8 @@ class SimNode:
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
         self.status = StatusTicker(self.sim.period)
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
+        #: Faults logged once per cause, then counted (ros/repeats.py).
+        self._fault_log = RepeatedLog(FAULT_LOG_PERIOD)
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
         rospy.loginfo("sake_sim: %d gripper(s) %s (%s model, %s mount) on %s over %s, "
                       "interface %s", len(grippers), list(grippers), model, mount, engine, obj,
@@ -503,7 +509,9 @@ class SimNode:
             for g in self.sim.grippers.values():
                 if len(g.faults) and g.faults[-1] is not self._reported.get(g.name):
                     self._reported[g.name] = g.faults[-1]
-                    rospy.logerr("sake_sim: gripper %s: %s", g.name, g.faults[-1][1])
+                    line = self._fault_log.line(g.faults[-1][1], time.monotonic())
+                    if line is not None:
+                        rospy.logerr("sake_sim: gripper %s: %s", g.name, line)
                 stalled = g.controller.lift_stalled
                 if stalled is not None and self._stalls.get(g.name) != stalled:
                     self._stalls[g.name] = stalled

@@ -8,6 +8,7 @@ import os
 
 from sake_sim.gripper import params as P
 from sake_sim.model.names import WORLD_FRAME
+from sake_sim.scenes import validate
 from sake_sim.scenes.objects import Scene, Table, check_clearance, object_spec
 
 _SCENE_KEYS = {"objects", "palm_clearance", "table"}
@@ -103,8 +104,13 @@ def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
                  "give the object a 'name'" % (where, name, ", ".join(sorted(RESERVED_NAMES))))
         specs.append(spec.renamed(name))
         poses.append((float(pos[0]), float(pos[1]), float(yaw)))
-    return Scene(specs, position_noise, palm_clearance=float(clearance), poses=poses,
-                 yaw_noise=yaw_noise, table=table)
+    scene = Scene(specs, position_noise, palm_clearance=float(clearance), poses=poses,
+                  yaw_noise=yaw_noise, table=table)
+    try:
+        validate.check_scene(scene)  # where the objects stand: world, table, overlaps
+    except validate.ObjectFileError as e:
+        fail(str(e))
+    return scene
 
 
 def _numbers(values, n):
