@@ -8,7 +8,8 @@ roslaunch on loopback, unpaced (real_time_factor:=0), real actionlib clients.
 soak: goals (hard close, open, position, release), lifts up and down onto the object,
 calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
 huge, negative and random positions and efforts, raw goals with empty ids and
-wall-clock stamps, preemption bursts, cancels of unknown ids, overlapping
+wall-clock stamps, preemption bursts, cancels of unknown ids and cancels stamped on
+the wall clock or in the future, overlapping
 calibrations, reset_world with a goal in flight, pause_physics with a goal in flight
 (cancelled, or the world reset, while paused, or not); every few goals an open that must
 open (the soak also resets the world every 7 cycles). Both print the node's
@@ -220,8 +221,9 @@ def run(a):
             msg.goal = to_msg(pick(), pick())
             raw.publish(msg)
             goals += 1
-        elif r < 0.88:
-            cancel.publish(GoalID(id=rng.choice(["", "nobody-%d" % goals])))
+        elif r < 0.88:  # cancels: unknown ids, and stamped on the wall clock or in 2027
+            stamp = rospy.Time.from_sec(rng.choice([0.0, 0.0, time.time(), 1.8e9]))
+            cancel.publish(GoalID(stamp=stamp, id=rng.choice(["", "nobody-%d" % goals])))
             client.cancel_goal()
         elif r < 0.93:
             lift.publish(Float64(rng.choice([0.1, 0.0, -0.1, -0.5, 0.5, rng.uniform(-0.5, 0.5)])))
