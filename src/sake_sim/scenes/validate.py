@@ -194,7 +194,9 @@ class Footprint:
 
     def overlaps(self, other):
         """The two intersect deeper than OVERLAP_TOLERANCE (separating axes of the
-        rectangles' sides and, for a circle, of the line between the centres)."""
+        rectangles' sides and of the line between the centres: exact for two circles or
+        two rectangles; a circle just off a long rectangle's corner may be taken as
+        overlapping it across a small gap: the check errs toward refusing)."""
         axes = []
         for f in (self, other):
             if f.corners is not None:
