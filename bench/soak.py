@@ -85,6 +85,7 @@ def run(a):
     from actionlib_msgs.msg import GoalID
     from control_msgs.msg import (GripperCommand, GripperCommandAction,
                                   GripperCommandActionGoal, GripperCommandGoal)
+    from rosgraph_msgs.msg import Log
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64
     from std_srvs.srv import Empty
@@ -127,6 +128,21 @@ def run(a):
             js["first"] = js["last"]
 
     rospy.Subscriber(js_topic, JointState, on_js, queue_size=1000)
+    logs = {"divergences": 0, "tracebacks": 0}
+    repeated = __import__("re").compile(r"and (\d+) more times like it")
+
+    def on_log(msg):
+        """The node's own errors: divergences (once per cause, then counted: the count
+        is added) and tracebacks (an exception the node logged)."""
+        if msg.name != node_name or msg.level < Log.ERROR:
+            return
+        if "simulation diverged" in msg.msg:
+            more = repeated.search(msg.msg)
+            logs["divergences"] += 1 + (int(more.group(1)) - 1 if more else 0)
+        if "Traceback" in msg.msg or "Error processing request" in msg.msg:
+            logs["tracebacks"] += 1
+
+    rospy.Subscriber("/rosout", Log, on_log, queue_size=1000)
     rng = random.Random(a.seed)
     outcomes, hung, reopen = collections.Counter(), 0, collections.Counter()
 
@@ -278,8 +294,11 @@ def run(a):
           " pauses:", pauses)
     print("  node VmRSS: %.1f MB after warm-up, %.1f MB at the end (%+.2f %%)"
           % (rss0 / 1024.0, rss1 / 1024.0, 100.0 * (rss1 - rss0) / rss0))
+    print("  the node's log: %d divergences, %d tracebacks" % (logs["divergences"],
+                                                             logs["tracebacks"]))
     rospy.signal_shutdown("done")
-    return 0 if hung == 0 and js["nan"] == 0 and not reopen["did not open"] else 1
+    return 0 if (hung == 0 and js["nan"] == 0 and not reopen["did not open"]
+                 and not logs["tracebacks"]) else 1
 
 
 if __name__ == "__main__":

@@ -120,3 +120,22 @@ def test_the_gear_train_keeps_the_tension_a_stalled_close_reached():
     assert free.torque(0.13, load=1.0) == pytest.approx(0.13)
     with pytest.raises(ValueError):
         GearTrain(efficiency=0.0)
+
+
+def test_a_released_servo_pays_the_tendon_out_as_its_rotor_spins_up():
+    from sake_sim.gripper import params as P
+    from sake_sim.gripper.servo import BackDrivenServo
+    s = BackDrivenServo()
+    curled = (1.0, 1.94, 1.0, 1.94)
+    speeds, limits = s.command(curled, P.CONTROL_PERIOD)
+    first = s.payout
+    assert 0.0 < first < 0.5  # from rest: one period's acceleration of the reflected rotor
+    assert all(v < 0.0 for v in speeds)  # every joint opens
+    assert speeds[1] / speeds[0] == pytest.approx(1.94)  # in proportion: all reach open together
+    assert all(lim > P.SERVO_BACKDRIVE_FRICTION for lim in limits)  # the spring's pull, restrained
+    s.command(curled, P.CONTROL_PERIOD)
+    assert s.payout == pytest.approx(2 * first)  # it accelerates, it does not jump
+    assert s.command((0.0,) * 4, P.CONTROL_PERIOD)[0] == (0.0,) * 4 and s.payout == 0.0
+    light = BackDrivenServo(inertia=s.inertia / 100.0)
+    light.command(curled, P.CONTROL_PERIOD)
+    assert light.payout == pytest.approx(100.0 * first)  # the rotor's inertia is what bounds it

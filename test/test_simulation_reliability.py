@@ -46,6 +46,27 @@ def test_a_calibration_a_goal_ended_returns_when_another_starts_before_the_next_
     assert first.is_set() and second.is_set()
 
 
+def test_fingers_curled_on_the_cans_top_and_released_open_at_a_bounded_speed(sim):
+    """The palm lowered onto the can, a 50 % close (the bases stop on its top, the tips
+    curl to their stops), then a release: the springs open the fingers only as fast as
+    they spin the servo's rotor up (a fuzzed sequence that flung DART's tips at its
+    100 rad/s limit, a divergence, when nothing but the gears' friction resisted)."""
+    g = sim.grippers["main"]
+    g.controller.lift_to(-0.1)
+    sim.run(3.0)
+    g.start(Goal.from_percent(0.0, 50.0))
+    sim.run(1.0)
+    assert min(g.backend.joint_positions()[1::2]) > 1.8  # the tips curled
+    g.start(Goal.from_percent(0.0, 0.0))
+    fastest = 0.0
+    for _ in range(100):
+        sim.step()
+        fastest = max(fastest, max(abs(v) for v in g.backend.joint_velocities()))
+    assert not g.faults
+    assert fastest < 15.0  # rad/s (50-100 without the rotor)
+    assert max(g.backend.joint_positions()) < 0.05  # and open within the second
+
+
 def test_a_divergence_aborts_the_goal_resets_the_world_and_keeps_stepping(sim, monkeypatch):
     g = sim.grippers["main"]
     ticket = g.start(Goal.from_percent(0.0, 100.0))

@@ -112,8 +112,7 @@ class DriverContract(unittest.TestCase):
         state, res = self.send(0.0, 0.0)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         self.assertLess(res.position, 50.0)  # answered before the springs opened the fingers
-        # The springs open them against the gears' friction, the fingers' weight and
-        # the joints' damping: ~1.3 s on Bullet, slowest near open.
+        # The springs open them, turning the servo backwards through the tendon: 0.7 s.
         end = rospy.Time.now() + rospy.Duration(10.0)
         while max(self.joints.fingers()) >= 0.05 and rospy.Time.now() < end:
             rospy.sleep(0.1)

@@ -12,8 +12,8 @@ Once per control period (CONTROL_PERIOD, 10 ms):
 The controller owns what every actuation shares: the driver and its goals, the
 servo's reference, the proximity sensors' sampling (only those the actuation
 reads next, unless ``sense_all``), the mount, and the release. A released servo
-is a back-driven gearbox: motors at zero speed with the gears' friction as their
-torque limit.
+is turned backwards by the springs through the tendon, as fast as they spin its
+rotor up through the gears (servo.BackDrivenServo).
 """
 import math
 
@@ -22,7 +22,7 @@ from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
 from sake_sim.gripper.command import Stroke
 from sake_sim.gripper.driver import Driver, Mode
-from sake_sim.gripper.servo import motor_command
+from sake_sim.gripper.servo import BackDrivenServo, motor_command
 from sake_sim.gripper.trajectory import ServoProfile
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim import mounts
@@ -54,6 +54,8 @@ class GripperController:
         #: this model on this engine finds (command.Stroke.default).
         self.driver = driver or Driver(stroke=Stroke.default(backend.name, backend.model))
         self.reference = ServoProfile()
+        #: The servo while released: turned backwards by the springs (servo.BackDrivenServo).
+        self.released = BackDrivenServo()
         #: What carries the palm (sake_sim.mounts): its moves run on minimum-jerk paths
         #: (an arm does not jump to full speed, and a step change of the lift's speed
         #: shook the object loose) and stop where they are blocked.
@@ -130,7 +132,7 @@ class GripperController:
         if sp.mode == Mode.RELEASED:
             self.torques = (0.0,) * 4
             self.servo_torque = 0.0
-            b.set_joint_motors((0.0,) * 4, (P.SERVO_BACKDRIVE_FRICTION,) * 4)
+            b.set_joint_motors(*self.released.command(q, self.period))
         else:
             cmd = self.actuation.command(sp, (new_pos, vel, acc), q, qd, closure,
                                          self.sensor_distances, b.joint_efforts, self.period)
@@ -143,6 +145,7 @@ class GripperController:
             self._active = False
             self._move = None
             self.actuation.release()
+            self.released.reset()  # the rotor at rest when the torque goes off
             return
         if not self._active:  # leaving release: start from where the springs left the fingers
             self._active = True

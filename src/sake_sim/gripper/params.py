@@ -228,6 +228,15 @@ GEAR_RELEASE_PERIODS = 10
 #: 0.013; 0.01. (It was 0.02, half the preload: the fingers then stopped at ~0.4 rad
 #: once the joints' damping took away the momentum that had flung them open.)
 SERVO_BACKDRIVE_FRICTION = 0.01
+#: The servo's gear ratio. HW (MX-64AR: 200:1).
+SERVO_GEAR_RATIO = 200.0
+#: The servo's rotor inertia, kg m^2, at the motor. HW gives no figure. CHOSEN: the order
+#: of a coreless DC motor of the MX-64's size (17-22 mm coreless motors list 0.5-1.5 g cm^2,
+#: 0.5-1.5e-7 kg m^2). Reflected through the gears (times the ratio squared, 4e-3 kg m^2 at
+#: the shaft) it is what a released servo's springs must turn to open the fingers: the
+#: fingers' own 25 g links are a hundredth of it, and without it a released, curled
+#: fingertip was flung open at 50-100 rad/s (DART's divergence under the fuzz).
+SERVO_ROTOR_INERTIA = 1.0e-7
 #: Fastest a finger joint can turn, rad/s: the tip (the smaller pulley) alone at the
 #: servo's no-load speed (~7.7). SAKE's URDF gives SAKE_URDF_VELOCITY_LIMIT, which its 63 rpm servo
 #: exceeds on every joint through this tendon; the URDF carries this value instead.

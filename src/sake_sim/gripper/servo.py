@@ -41,6 +41,7 @@ survives the driver's drop to its holding torque, until the fingers move on
 the load exceeds the band.
 """
 from sake_sim.gripper import params as P
+from sake_sim.gripper import springs, tendon
 
 FORMS = ("standard", "literal")
 
@@ -100,6 +101,46 @@ class GearTrain:
         band = tau / self.efficiency
         self.held = self.held if self.held < band else band
         return self.held
+
+
+class BackDrivenServo:
+    """A released servo (torque off, DRV: the springs open the fingers), turned backwards
+    by the springs through the tendon.
+
+    The tendon is inextensible, so the fingers open only as fast as it pays out, and it
+    pays out as fast as the springs spin the servo's rotor up through its gears: its
+    inertia reflected to the shaft, J = SERVO_ROTOR_INERTIA x SERVO_GEAR_RATIO^2, against
+    the springs' pull on the shaft less the gears' friction. Each period the payout speed
+    (rad/s of closure) integrates that acceleration, and every joint opens at its share of
+    it (in proportion to its angle, so that all reach open together; by virtual work the
+    springs' pull on the shaft is sum(tau_j q_j) / (closure k)). Each joint's motor runs
+    at that speed with the spring's torque and the gears' friction as its limit: the
+    tendon restrains the spring, it cannot push a finger open beyond that.
+    """
+
+    __slots__ = ("payout", "inertia")
+
+    def __init__(self, inertia=P.SERVO_ROTOR_INERTIA * P.SERVO_GEAR_RATIO ** 2):
+        self.inertia = inertia  # kg m^2 at the servo's shaft
+        self.payout = 0.0
+
+    def reset(self):
+        self.payout = 0.0
+
+    def command(self, q, period):
+        """The joints' motors for one period: (speeds rad/s, torque limits N m)."""
+        friction = P.SERVO_BACKDRIVE_FRICTION
+        closure = tendon.closure(q)
+        opened = [qj if qj > 0.0 else 0.0 for qj in q]
+        pulls = [-springs.spring_torque(qj, rate) for qj, rate in zip(q, springs.RATES)]
+        limits = [p + friction for p in pulls]
+        if closure <= 1e-6:
+            self.payout = 0.0
+            return (0.0,) * 4, limits
+        k = P.SERVO_TURN_PER_CLOSURE
+        drive = sum((p - friction) * qj for p, qj in zip(pulls, opened)) / (closure * k)
+        self.payout = max(0.0, self.payout + drive / (self.inertia * k) * period)
+        return [-self.payout * qj / closure for qj in opened], limits
 
 
 class ServoLaw:

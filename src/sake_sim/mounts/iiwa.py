@@ -73,12 +73,13 @@ def home(scene, urdf_path):
     return q
 
 
-def _gives_way(velocities, bias):
-    """The motion yields to the load or stands: the load does no negative work on it.
-    The joints must push with ``bias`` to hold; the load pushes them with -bias, so its
-    power on the motion is -bias . velocities (a palm backing out of a contact: the
+def _gives_way(velocities, excess):
+    """The motion yields to the load that stopped the arm, or stands: that load does no
+    negative work on it. The joints must push with ``excess`` (the torques of the flange's
+    load beyond what it carried freely) against it; the load pushes them with -excess, so
+    its power on the motion is -excess . velocities (a palm backing out of a contact: the
     contact's force does work on it, whichever joints turn against their share)."""
-    return sum(v * b for v, b in zip(velocities, bias)) <= 0.0
+    return sum(v * b for v, b in zip(velocities, excess)) <= 0.0
 
 
 class IiwaMount(Mount):
@@ -98,6 +99,10 @@ class IiwaMount(Mount):
         self.overload = None
         #: The joints whose load stopped the arm, while it lasts (_within_torque_limits).
         self._stopped_by = None
+        self._free_load = None  # the flange's last load within the limits
+        #: The worst joint's load over its limit at the last check while over: a motion
+        #: under which it shrinks relieves the overload.
+        self._overload_ratio = math.inf
         q = backend.mount_positions()
         self._velocities = (0.0,) * len(q)  # what the last period commanded
         self._load, self._load_time = None, 0.0  # the flange's load, when it was read
@@ -221,15 +226,26 @@ class IiwaMount(Mount):
         self._velocities = tuple(v)
         self.backend.set_mount_velocities(v, self._forces)
 
+    def _excess(self, q, v0, bias):
+        """The joint torques of the flange's load beyond the last load it carried within the
+        limits (the gripper's weight and what it holds), N m: the contact's share of
+        ``bias`` (inverse dynamics is affine in the flange's wrench)."""
+        if self._free_load is None:
+            return bias
+        free = self.dynamics.torques(q, v0, [0.0] * len(q), *self._free_load)
+        return [b - f for b, f in zip(bias, free)]
+
     def _within_torque_limits(self, q, v):
         """The period's velocities, their change from the last period's scaled down so
         that no joint needs more than KUKA's torque (the torque is affine in the
         acceleration: bias + M qdd); all zero, and ``overload`` set, when the bias
         alone (gravity, the gripper's load, the motion's velocity terms) is over: the
         motion that met it ends, as the iiwa's collision stop ends it. A later motion
-        that gives way to that load runs (the arm stopped pressing the palm into an
-        object may move back out: the contact's load stays over the limits until it
-        does); one that pushes on against it stops as the first did."""
+        that gives way to that load (it does no negative work on it) or relieves it (the
+        worst joint's share of its limit shrinks) runs: the arm stopped pressing the palm
+        into an object may move back out, though the contact's load stays over the limits
+        until it does, and a finger dragging on the object's side on the way is no
+        reason to stop; one that pushes on against it stops as the first did."""
         now = self.backend.time
         if self._load is None or now - self._load_time >= LOAD_PERIOD - 1e-9:
             self._load, self._load_time = self.backend.flange_load(), now
@@ -247,12 +263,17 @@ class IiwaMount(Mount):
         full = self._torques
         if all(-limit <= t <= limit for t, limit in zip(full, limits)):
             self._stopped_by = None  # (the load that stopped the arm is gone)
+            self._free_load = self._load  # what the flange carries when nothing presses it
+            self._overload_ratio = math.inf
             return v  # (one inverse dynamics a period, the usual case)
         bias = (self.dynamics.torques(q, v0, [0.0] * len(q), force, torque) if any(qdd)
                 else full)
         over = [i for i, (b, limit) in enumerate(zip(bias, limits)) if abs(b) > limit]
-        if over and self._stopped_by is not None and _gives_way(v, bias):
-            return v  # a new motion that yields to the load that stopped the last one
+        ratio = max(abs(b) / limit for b, limit in zip(bias, limits))
+        relieved, self._overload_ratio = ratio < self._overload_ratio, ratio
+        if over and self._stopped_by is not None and (
+                relieved or _gives_way(v, self._excess(q, v0, bias))):
+            return v  # a new motion that yields to, or relieves, the load that stopped the last
         if over:
             self._stopped_by = tuple(over)
             worst = max(range(len(q)), key=lambda i: abs(bias[i]) / limits[i])
