@@ -21,7 +21,7 @@ install(DIRECTORY launch rviz urdf control_msgs_defs
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  file(GLOB SAKE_SIM_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/*.test)
+  file(GLOB SAKE_SIM_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/rostest/*.test)
   foreach(t ${SAKE_SIM_ROSTESTS})
     add_rostest(${t})
   endforeach()

@@ -3,7 +3,7 @@ SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 ARGS ?=
 
-.PHONY: setup sim test test-fast bench fidelity urdf learn
+.PHONY: setup sim test test-fast test-unit bench fidelity urdf learn
 setup:
 	bash scripts/setup.sh
 
@@ -12,6 +12,9 @@ sim: setup
 
 test: setup
 	$(ENV) python -m pytest test $(ARGS)
+
+test-unit: setup
+	$(ENV) python -m pytest test/unit $(ARGS)
 
 test-fast: setup
 	$(ENV) python -m pytest test -m "not slow" $(ARGS)

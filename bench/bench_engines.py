@@ -20,7 +20,7 @@ Each round times the four back to back (STEPS physics steps each); figures
 are medians over ROUNDS, and "stack cost" is the median over rounds of the
 stack's time per step over the faster engine figure of the same round (this
 shared machine's speed drifts by tens of percent within a minute). Then whole grasp episodes (the paper's sequence, through
-compare.trial.run_trial, which also reads contacts and poses for its metrics)
+orchestration.trial.run_trial, which also reads contacts and poses for its metrics)
 give the real-time factor, and the same episodes' sim time over the time spent in
 the engine's own step calls alone (timed around each call) the most any stack on
 this engine could reach here: the engine's ceiling. Prints a Markdown table;
@@ -38,12 +38,12 @@ import dartpy
 import pybullet
 
 from sake_sim import backends
-from sake_sim.compare.trial import run_trial
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.trial import run_trial
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model.geometry import DEFAULT_MODEL, MODELS
-from sake_sim.mounts import DEFAULT_MOUNT, MOUNTS
-from sake_sim.scenes.objects import scene_for
+from sake_sim.model.mounts import DEFAULT_MOUNT, MOUNTS
+from sake_sim.scenes.named import scene_for
 
 
 def holding(engine, model=DEFAULT_MODEL, mount=DEFAULT_MOUNT):

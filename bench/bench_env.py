@@ -4,7 +4,7 @@
 For each engine, whole episodes of the four-parameter policy at the centre of its box
 (approach, close, lift, the comparison's 10 s hold and shake), timed by the wall clock
 around env.step only (reset excluded, reported apart), interleaved with the comparison's
-own trial (compare.trial.run_trial) in the same session as the reference of the bare
+own trial (orchestration.trial.run_trial) in the same session as the reference of the bare
 stack's speed on this shared machine. Medians over the episodes. Prints a Markdown
 table; figures go into docs/speed.md.
 
@@ -18,10 +18,10 @@ import statistics
 import time
 
 from sake_sim import backends
-from sake_sim.compare.trial import run_trial
+from sake_sim.orchestration.trial import run_trial
 from sake_sim.learn import policy as pol
 from sake_sim.learn.env import ACTION_PERIOD, EZGripperGraspEnv
-from sake_sim.mounts import MOUNTS
+from sake_sim.model.mounts import MOUNTS
 
 
 def timed_episode(env, params, seed):

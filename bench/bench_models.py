@@ -26,14 +26,14 @@ import time
 import numpy as np
 
 from sake_sim import backends
-from sake_sim.compare.metrics import rotate
-from sake_sim.compare.trial import tip_gap
-from sake_sim.gripper import command as C
+from sake_sim.orchestration.metrics import rotate
+from sake_sim.orchestration.trial import tip_gap
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import decompose, geometry, names
-from sake_sim.scenes.objects import ObjectSpec, Scene, scene_for
+from sake_sim.scenes.objects import ObjectSpec, Scene
+from sake_sim.scenes.named import scene_for
 
 
 def command(c, position, effort, seconds):

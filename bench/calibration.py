@@ -12,7 +12,7 @@ import argparse
 
 from sake_sim import backends
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.model.geometry import MODELS
 from sake_sim.scenes.objects import Scene
 

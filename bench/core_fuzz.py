@@ -21,8 +21,8 @@ import time
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Goal
-from sake_sim.scenes import objects
-from sake_sim.simulation import Simulation
+from sake_sim.scenes import named
+from sake_sim.orchestration.simulation import Simulation
 
 ODD = [math.nan, math.inf, -math.inf, 1e300, -1e300, -5.0, 250.0, 0.0, 100.0]
 
@@ -32,7 +32,7 @@ def rss_mb():
 
 
 def make(engine, interface, obj):
-    return Simulation({"main": [1]}, engine=engine, scene=objects.scene_for(obj),
+    return Simulation({"main": [1]}, engine=engine, scene=named.scene_for(obj),
                       interface=interface, calibration_duration=1.0)
 
 

@@ -6,11 +6,11 @@ import argparse
 import sys
 
 from sake_sim import backends
-from sake_sim.compare.trial import run_trial
+from sake_sim.orchestration.trial import run_trial
 from sake_sim.gripper.actuation import ACTUATIONS
 from sake_sim.gripper.servo import FORMS
 from sake_sim.model.geometry import DEFAULT_MODEL, MODELS
-from sake_sim.mounts import DEFAULT_MOUNT, MOUNTS
+from sake_sim.model.mounts import DEFAULT_MOUNT, MOUNTS
 from sake_sim.scenes.objects import object_names
 
 

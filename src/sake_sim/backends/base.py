@@ -9,7 +9,7 @@ the loaded model has besides the fingers (``mount_joints``, in the URDF's
 order); a backend only reads them and drives their velocity motors, the mount
 in the core owns their trajectories and servo. An arm's joints (mounts.ARMS)
 are moved as prescribed, exactly at their commanded velocities
-(mounts.prescribed), the gripper a body of its own held on the flange.
+(backends.prescribed), the gripper a body of its own held on the flange.
 
 Commands (motors, torques, the mount's motors) are held until changed: ``step(n)``
 advances n physics steps on them, so a controller running at a lower rate than
@@ -22,7 +22,7 @@ from sake_sim.gripper import params as P
 from sake_sim.model import build_urdf, geometry, sensors
 from sake_sim.model.names import ALL_SENSORS, SENSORS
 from sake_sim import mounts
-from sake_sim.mounts import DEFAULT_MOUNT, check_mount
+from sake_sim.model.mounts import DEFAULT_MOUNT, check_mount
 
 
 _HUGE = 1e9  # rad: any real joint sum is far below this

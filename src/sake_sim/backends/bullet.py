@@ -38,7 +38,7 @@ Bullet knowledge kept here:
   Featherstone's per-link work in every row of the MLCP made the arm-and-gripper
   body step at 2-3x the lift's, with nothing touching the arm. Its links are
   static bodies moved each period to where its prescribed joints put them
-  (mounts.prescribed); the gripper is a floating multibody whose palm a fixed
+  (backends.prescribed); the gripper is a floating multibody whose palm a fixed
   constraint holds on the flange, the constraint's target moved every substep
   (one ``stepSimulation`` call per substep while the arm moves, as a target held
   over a call's substeps would jerk the palm once a period; one call of n
@@ -72,8 +72,8 @@ from sake_sim.model.arm import MATERIALS
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import distance_from_fraction
-from sake_sim.mounts import ARMS, DEFAULT_MOUNT
-from sake_sim.mounts.prescribed import PrescribedArm
+from sake_sim.model.mounts import ARMS, DEFAULT_MOUNT
+from sake_sim.backends.prescribed import PrescribedArm
 
 _OBJECTS_GROUP = 1
 _GRIPPER_GROUP = 2

@@ -39,8 +39,8 @@ from sake_sim.model import build_urdf, geometry, names, sensors
 from sake_sim.model.geometry import DEFAULT_MODEL
 from sake_sim.model.names import ALL_SENSORS
 from sake_sim.model.sensors import RAY_LENGTH, distance_from_fraction, first_hits
-from sake_sim.mounts import ARMS, DEFAULT_MOUNT
-from sake_sim.mounts.prescribed import PrescribedArm
+from sake_sim.model.mounts import ARMS, DEFAULT_MOUNT
+from sake_sim.backends.prescribed import PrescribedArm
 from sake_sim.scenes import extent
 
 COLLISION_DETECTORS = ("bullet", "dart", "fcl", "ode")
@@ -247,7 +247,7 @@ class DartBackend(Backend):
         # velocity-driven (prescribed, not force-limited servos): with the SERVO
         # actuator, DART's LCP let the palm sink at full lift speed whenever the fingers
         # pressed on their joint limits (seen in a hard close). An arm's joints are not
-        # in the gripper's skeleton (mounts.prescribed).
+        # in the gripper's skeleton (backends.prescribed).
         self._mount_limits = []
         for name in self.mount_joints:
             if name not in dof_names:

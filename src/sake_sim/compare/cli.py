@@ -15,13 +15,13 @@ import os
 import sys
 import time
 
-from sake_sim import sweep
+from sake_sim.orchestration import sweep
 from sake_sim.backends.base import PhysicsError
 from sake_sim.compare import report
-from sake_sim.compare.trial import run_trial
+from sake_sim.orchestration.trial import run_trial
 from sake_sim.compare.variants import DEFAULT_OBJECTS, DEFAULT_VARIANTS, VARIANTS, resolve
 from sake_sim.gripper.params import PALM_CLEARANCE
-from sake_sim.mounts import DEFAULT_MOUNT, MOUNTS
+from sake_sim.model.mounts import DEFAULT_MOUNT, MOUNTS
 from sake_sim.scenes.objects import object_names
 from sake_sim.scenes.scene_file import load_scene
 

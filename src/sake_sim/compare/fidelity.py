@@ -6,17 +6,18 @@ effort, then the driver's holding torque min(13 %, effort)) and returns what
 it measured, in SI units. ``bench/fidelity.py`` prints them beside SAKE's
 figures (HW: 35 N grip force; 5 kg enveloping and 2.5 kg pinch payload on a
 90 mm pipe; a full no-load stroke in about 0.58 s) and
-``test/test_fidelity.py`` asserts their targets on short runs.
+``test/engine/test_fidelity.py`` asserts their targets on short runs.
 """
 import math
 
 from sake_sim import backends
-from sake_sim.compare import metrics as M
+from sake_sim.orchestration import metrics as M
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
-from sake_sim.scenes.objects import PALM_DEPTH, ObjectSpec, Scene, scene_for
+from sake_sim.scenes.objects import PALM_DEPTH, ObjectSpec, Scene
+from sake_sim.scenes.named import scene_for
 
 #: A joint slower than this is still, rad/s. CHOSEN: well under the servo's jitter target.
 STILL_SPEED = 0.02

@@ -2,7 +2,7 @@
 import csv
 import math
 
-from sake_sim.compare import metrics as M
+from sake_sim.orchestration import metrics as M
 
 SUMMARY_KEYS = ("slip_mm", "creep_mm", "tilt_deg", "pushed_mm", "max_penetration_mm", "jitter_rms",
                 "closing_time", "real_time_factor", "steps_per_s")
@@ -110,7 +110,7 @@ def filmstrip(rec, obj, path, label):
     from PIL import Image, ImageDraw
 
     from sake_sim.backends.bullet import PoseRenderer
-    from sake_sim.scenes.objects import scene_for
+    from sake_sim.scenes.named import scene_for
 
     scene = scene_for(obj, palm_clearance=rec.palm_clearance)
     name = scene.objects[0].name if scene.objects else None

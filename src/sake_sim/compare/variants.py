@@ -1,6 +1,6 @@
 """The engine settings a comparison can run, by name.
 
-Each is the keyword arguments of :func:`sake_sim.compare.trial.run_trial`.
+Each is the keyword arguments of :func:`sake_sim.orchestration.trial.run_trial`.
 """
 VARIANTS = {
     "bullet": dict(engine="bullet"),

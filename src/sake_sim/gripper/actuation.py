@@ -1,6 +1,6 @@
 """How the one servo's motion reaches the four joints: the actuation strategies.
 
-The controller (gripper/controller.py) runs the driver and the servo's
+The controller (orchestration/controller.py) runs the driver and the servo's
 reference; once per control period an actuation turns them into each joint's
 velocity motor (a speed and a torque limit, Backend.set_joint_motors). Each
 strategy owns its state and phases and says which proximity sensors it reads

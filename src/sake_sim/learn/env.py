@@ -31,15 +31,15 @@ from gymnasium import spaces
 
 from sake_sim import backends
 from sake_sim.backends.base import PhysicsError
-from sake_sim.compare import metrics as M
-from sake_sim.compare import trial
+from sake_sim.orchestration import metrics as M
+from sake_sim.orchestration import trial
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController, ticks
+from sake_sim.orchestration.controller import GripperController, ticks
 from sake_sim.gripper.driver import Goal, Mode
 from sake_sim.learn import grasp_quality, rewards
 from sake_sim.model import names
 from sake_sim.model.geometry import DEFAULT_MODEL
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.named import scene_for
 
 #: s between the agent's actions. CHOSEN: 5 control periods; the gripper and the mount
 #: take ~0.1-1 s to move, so 20 Hz loses nothing and keeps episodes short to optimise.

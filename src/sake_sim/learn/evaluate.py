@@ -8,7 +8,7 @@ optimum with the same held-out success test (unseen seeds, the comparison's hold
 Writes results.csv (one row per reward and engine, with the baseline: the policy at the
 centre of its box), summary.md (the table) and evaluation.png into --out. Every episode is
 a pure function of (engine, reward, parameters, seed), run in parallel through
-sake_sim.sweep (``--jobs`` processes, or ``--cluster ray`` on a local Ray or the cluster at
+sake_sim.orchestration.sweep (``--jobs`` processes, or ``--cluster ray`` on a local Ray or the cluster at
 ``--address`` / RAY_ADDRESS) with the same results; all optimisations advance together,
 one generation at a time, so a generation's episodes run as one batch.
 """
@@ -20,8 +20,9 @@ import time
 
 import numpy as np
 
-from sake_sim import backends, sweep
-from sake_sim.compare.trial import HOLD_TIME
+from sake_sim import backends
+from sake_sim.orchestration import sweep
+from sake_sim.orchestration.trial import HOLD_TIME
 from sake_sim.learn import policy as pol
 from sake_sim.learn.rewards import REWARDS
 

@@ -11,7 +11,7 @@ Parameters (PARAMETERS: name, low, high), searched over their box by the optimis
 """
 import numpy as np
 
-from sake_sim.compare.trial import LIFT_HEIGHT
+from sake_sim.orchestration.trial import LIFT_HEIGHT
 from sake_sim.learn import env as E
 
 PARAMETERS = (("approach_depth", 0.0, 0.055), ("effort", 10.0, 100.0),

@@ -14,7 +14,7 @@ constructed cases and the episode's return is the same whatever the step size:
 * ``grasp_quality``: Ferrari and Canny's epsilon of the contacts at the moment the lift
   begins (grasp_quality.py), paid once then.
 """
-from sake_sim.compare.trial import LIFT_HEIGHT
+from sake_sim.orchestration.trial import LIFT_HEIGHT
 
 #: Slip and push are charged per this length. CHOSEN: 1 cm of slip or push costs
 #: SLIP_PENALTY / PUSH_PENALTY of the potential, a full lift is worth 1.

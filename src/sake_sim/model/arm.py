@@ -6,9 +6,9 @@ lengths are the 14 R820's: 0.36 m to A2, 0.42 m to A4, 0.40 m to A6). What is
 changed, each for a reason:
 
 * joint and link names are those of the ROS iiwa stacks (``iiwa_joint_1`` ...;
-  sake_sim.mounts.iiwa), so a client written for them finds its joints;
+  sake_sim.model.iiwa), so a client written for them finds its joints;
 * every joint's speed and torque limit are KUKA's published figures
-  (mounts.iiwa.JOINT_SPEED_LIMITS, JOINT_TORQUE_LIMITS) instead of the file's
+  (model.iiwa.JOINT_SPEED_LIMITS, JOINT_TORQUE_LIMITS) instead of the file's
   10 rad/s and 300 N m placeholders; its damping is dropped (the engines' motors
   are the position control);
 * the base (mass 0 in the file: pybullet's static base) gets the original xacro's
@@ -21,7 +21,7 @@ changed, each for a reason:
 import os
 import xml.etree.ElementTree as ET
 
-from sake_sim.mounts import iiwa
+from sake_sim.model import iiwa
 
 #: The source model (pybullet_data, pinned with pybullet in requirements.txt).
 SOURCE_DIR = "kuka_iiwa"

@@ -12,18 +12,8 @@ mount assumes how the palm moves.
 * ``iiwa``: a KUKA LBR iiwa 14 R820 with the gripper on its flange (the seed
   paper's arm), position-controlled within KUKA's limits (sake_sim.mounts.iiwa).
 """
-MOUNTS = ("lift", "gantry", "iiwa")
-DEFAULT_MOUNT = "lift"
-#: The mounts that are arms: the engines move their joints as prescribed (exactly
-#: as commanded, sake_sim.mounts.prescribed) and hold the gripper as a body of its
-#: own on the flange; the Cartesian mounts are joints of the gripper's body.
-ARMS = ("iiwa",)
-
-
-def check_mount(name):
-    if name not in MOUNTS:
-        raise ValueError("unknown mount %r; choose one of: %s" % (name, ", ".join(MOUNTS)))
-    return name
+from sake_sim.model.iiwa import BASE_POSITION
+from sake_sim.model.mounts import AXES, check_mount
 
 
 def create(backend):
@@ -33,7 +23,7 @@ def create(backend):
         from sake_sim.mounts import iiwa
         return iiwa.IiwaMount(backend)
     from sake_sim.mounts import cartesian
-    return cartesian.CartesianMount(backend, cartesian.AXES[name], name)
+    return cartesian.CartesianMount(backend, AXES[name], name)
 
 
 def placement(name, scene, urdf_path):
@@ -42,6 +32,5 @@ def placement(name, scene, urdf_path):
     above the tallest object): the Backend places and resets the model with them."""
     if check_mount(name) == "iiwa":
         from sake_sim.mounts import iiwa
-        return iiwa.BASE_POSITION, iiwa.home(scene, urdf_path)
-    from sake_sim.mounts import cartesian
-    return (0.0, 0.0, scene.mount_height), (0.0,) * len(cartesian.AXES[name])
+        return BASE_POSITION, iiwa.home(scene, urdf_path)
+    return (0.0, 0.0, scene.mount_height), (0.0,) * len(AXES[name])

@@ -6,42 +6,12 @@ start, so a palm offset is the axes' positions. Each axis runs the same servo
 law as the lift always has: a velocity motor at the reference's speed plus its
 error over POSITION_SERVO_TIME_CONSTANT, at most the axis's speed and force.
 """
-import collections
 import math
 
 from sake_sim.gripper import params as P
-from sake_sim.gripper.params import PREFIX
 from sake_sim.gripper.trajectory import PEAK_FACTOR, MinimumJerk
+from sake_sim.model.mounts import AXIS_NAMES, VERTICAL
 from sake_sim.mounts.base import Mount
-
-#: The root link of a Cartesian mount, welded to the world at the scene's mount height.
-MOUNT_LINK = PREFIX + "_ezgripper_mount"
-LIFT_JOINT = PREFIX + "_ezgripper_lift"
-GANTRY_X_JOINT = PREFIX + "_ezgripper_gantry_x"
-GANTRY_Y_JOINT = PREFIX + "_ezgripper_gantry_y"
-#: The gantry's carriages: x carries y, y carries the lift.
-GANTRY_X_LINK = PREFIX + "_ezgripper_gantry_x_carriage"
-GANTRY_Y_LINK = PREFIX + "_ezgripper_gantry_y_carriage"
-#: Travel of the gantry's x and y axes from the start, m. CHOSEN: the lift's
-#: +-0.5 m, a table top's reach around the object.
-GANTRY_TRAVEL = 0.5
-#: Mass of each gantry carriage, kg. CHOSEN: light against the axes' force
-#: (LIFT_FORCE), so the palm's moves are the servo's, not the carriages'.
-GANTRY_CARRIAGE_MASS = 0.1
-
-AXIS_NAMES = ("x", "y", "z")
-_Z = 2
-
-#: One prismatic axis: its joint, which world axis it moves the palm along
-#: (0 x, 1 y, 2 z), its travel (m), speed (m/s) and force (N) limits.
-Axis = collections.namedtuple("Axis", "joint index lower upper speed force")
-
-LIFT = Axis(LIFT_JOINT, _Z, P.LIFT_LOWER, P.LIFT_UPPER, P.LIFT_SPEED, P.LIFT_FORCE)
-GANTRY_X = Axis(GANTRY_X_JOINT, 0, -GANTRY_TRAVEL, GANTRY_TRAVEL, P.LIFT_SPEED, P.LIFT_FORCE)
-GANTRY_Y = Axis(GANTRY_Y_JOINT, 1, -GANTRY_TRAVEL, GANTRY_TRAVEL, P.LIFT_SPEED, P.LIFT_FORCE)
-#: The axes of each Cartesian mount, from the root down to the palm.
-AXES = {"lift": (LIFT,), "gantry": (GANTRY_X, GANTRY_Y, LIFT)}
-
 
 class CartesianMount(Mount):
     """The lift or the gantry: one min-jerk reference, stall check and servo per axis."""
@@ -85,7 +55,7 @@ class CartesianMount(Mount):
                                  ", ".join("%s=%g" % f for f in fixed)))
         out = list(target)
         for a in self.axes:
-            lo = max(a.lower, floor) if a.index == _Z else a.lower
+            lo = max(a.lower, floor) if a.index == VERTICAL else a.lower
             out[a.index] = min(max(out[a.index], lo), a.upper)
         return tuple(out)
 
@@ -123,7 +93,7 @@ class CartesianMount(Mount):
         here = [r.sample(t)[0] for r in self.references]
         then = [r.sample(t + period)[0] for r in self.references]
         lagging = any(abs(h - m) > P.LIFT_STALL_LAG for h, m in zip(here, measured))
-        descending = any(a.index == _Z and n < h for a, h, n in zip(self.axes, here, then))
+        descending = any(a.index == VERTICAL and n < h for a, h, n in zip(self.axes, here, then))
         if lagging or (descending and pressing()):
             for k, (r, m) in enumerate(zip(self.references, measured)):
                 r.hold(m, t)

@@ -22,7 +22,7 @@ import actionlib
 import rospy
 from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryResult
 
-from sake_sim.mounts import iiwa
+from sake_sim.model import iiwa
 from sake_sim.mounts import joint_trajectory as JT
 from sake_sim.ros.goal_guard import GoalGuard
 

@@ -18,51 +18,39 @@ mount, and the objects'
 poses on ``<base>/objects/<object>`` (geometry_msgs/PoseStamped, frame
 ``world``), where ``<base>`` is the gripper's action name.
 
-With ``~interface: noetic`` it speaks the later driver's interface B instead
-(see :class:`NoeticEndpoint`). Message <-> SI conversion happens only in
-:mod:`sake_sim.ros.interface`.
+With ``~interface: noetic`` it speaks the later driver's interface B instead.
+The node's parts: its parameters as one checked value (ros/config.py), each
+gripper's action and topics (ros/endpoints.py) in its interface's units (the one
+place where units convert: ros/interface.py), and the relay's channels
+(ros/channels.py).
 """
 import math
 import sys
 import threading
 import time
 
-import actionlib
 import rospy
-from control_msgs.msg import GripperCommandAction
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, TransformStamped
+from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import Range
-from std_msgs.msg import Float64
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from sake_sim import backends
-from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import ticks
-from sake_sim.gripper.driver import Outcome
-from sake_sim import mounts
-from sake_sim.mounts import iiwa
-from sake_sim.model import build_urdf, geometry, names
-from sake_sim.pacing import Pacer, Pause
+from sake_sim.model import build_urdf, mounts, names
+from sake_sim.orchestration.controller import ticks
+from sake_sim.orchestration.pacing import Pacer, Pause
+from sake_sim.orchestration.simulation import Simulation
 from sake_sim.ros import arm as arm_ros
-from sake_sim.ros.goal_guard import GoalGuard
-from sake_sim.ros.repeats import RepeatedLog
 from sake_sim.ros import interface, publishing, relay, visuals
+from sake_sim.ros.channels import ChannelLayout, GripperReading
+from sake_sim.ros.config import NodeConfig
+from sake_sim.ros.endpoints import GripperEndpoint
+from sake_sim.ros.repeats import RepeatedLog
 from sake_sim.ros.status import StatusTicker
-from sake_sim.scenes import objects
-from sake_sim.simulation import Simulation
+from sake_sim.scenes import named
 
-JOINT_STATE_RATE = 100.0  # Hz, as Gazebo's joint state plugin (DRV notes)
-NOETIC_JOINT_STATE_RATE = 50.0  # Hz, interface B's driver (DRV)
-FEEDBACK_PERIOD = 0.05  # s of sim time between interface B feedback messages. CHOSEN.
-#: /clock messages per second of sim time, at most one per control period (100 Hz).
-#: CHOSEN: as gazebo_ros (pub_clock_frequency, 100 Hz); each rospy publish costs
-#: about as much as a physics step, so /clock at every 1 ms step would cap the node.
-CLOCK_RATE = 100.0
-INTERFACES = ("driver", "noetic")
 WORLD_FRAME = names.WORLD_FRAME
 #: The latched MarkerArray of the objects and the table for RViz: <base>/objects/MARKERS.
 MARKERS = "markers"
@@ -106,197 +94,23 @@ def root_transform(backend, stamp):
     return t
 
 
-#: How long a finished goal stays in the action's status list, s of sim time (actionlib's
-#: ``status_list_timeout``, default 5). CHOSEN: unpaced, the sim runs ~15x real time, so
-#: the default kept a finished goal listed for ~0.3 s of wall time; a client that falls
-#: further behind (its status queue dropping the list with the terminal state) finds its
-#: active goal missing from the next list and calls it LOST. 60 s keeps it listed for
-#: seconds of wall time at any pace.
-STATUS_LIST_TIMEOUT = 60.0
-
-
-class GripperEndpoint:
-    """Interface A for one gripper: action, calibrate service, sensor/lift/object topics."""
-
-    def __init__(self, gripper, base):
-        self.gripper = gripper
-        self.base = base
-        if not rospy.has_param(base + "/status_list_timeout"):  # a user's setting wins
-            rospy.set_param(base + "/status_list_timeout", STATUS_LIST_TIMEOUT)
-        self.server = actionlib.SimpleActionServer(base, GripperCommandAction,
-                                                   execute_cb=self.execute, auto_start=False)
-        self.ranges = [publishing.publisher("%s/proximity/%s" % (base, s), Range)
-                       for s in names.SENSORS]
-        #: The objects whose poses go out on <base>/objects/<object> (through the relay).
-        self.objects = [o.name for o in gripper.backend.scene.objects]
-        rospy.Subscriber(base + "/lift", Float64, self.on_lift, queue_size=1)
-        rospy.Subscriber(base + "/palm", Point, self.on_palm, queue_size=1)
-        self.calibrate_srv = rospy.Service(base + "/calibrate", Empty, self.on_calibrate)
-        self.guard = GoalGuard(self.server.action_server, base)
-
-    def start(self):
-        self.server.start()
-
-    @property
-    def action_server(self):
-        return self.server.action_server  # (the SimpleActionServer's ActionServer)
-
-    def goal_from_msg(self, cmd):
-        return interface.goal_from_msg(cmd)
-
-    def result(self, report):
-        return interface.result_from_report(report, self.gripper.stroke)
-
-    def feedback(self):
-        """Feedback while moving, or None: the real interface A driver sends none."""
-        return None
-
-    def rejected_result(self):
-        """A rejected goal's result: what the gripper measures now (it did not move)."""
-        g = self.gripper
-        with g.lock:
-            return interface.result_for_rejected(g.closure(), g.controller.mean_torque(),
-                                                 g.stroke)
-
-    def on_lift(self, msg):
-        h = msg.data
-        if not math.isfinite(h):
-            rospy.logerr("%s: lift height must be finite, got %r; ignored", self.base, h)
-            return
-        with self.gripper.lock:
-            target = self.gripper.controller.lift_to(h)
-        if target != h:
-            rospy.logwarn("%s: lift %.3f m is outside [%.3f, %.3f] m (the palm at the floor, "
-                          "the lift's travel); going to %.3f m", self.base, h,
-                          self.gripper.controller.lowest_lift(), P.LIFT_UPPER, target)
-
-    def on_palm(self, msg):
-        target = (msg.x, msg.y, msg.z)
-        try:
-            with self.gripper.lock:
-                clipped = self.gripper.controller.move_palm(*target)
-        except ValueError as e:  # not finite, or an axis the mount does not have
-            rospy.logerr("%s: palm target %s ignored: %s", self.base, target, e)
-            return
-        if clipped != target:
-            rospy.logwarn("%s: palm target %s is outside the %s mount's travel (or the palm "
-                          "below the floor); going to %s", self.base, target,
-                          self.gripper.controller.mount.name, clipped)
-
-    def on_calibrate(self, _req):
-        """Calibrates; a call while a calibration runs returns when that one has ended."""
-        done = self.gripper.calibrate()
-        while not done.wait(0.05):
-            if rospy.is_shutdown():
-                break
-        return EmptyResponse()
-
-    def execute(self, goal):
-        try:
-            sim_goal = self.goal_from_msg(goal.command)
-        except C.BadCommand as e:
-            rospy.logerr("%s: rejected goal: %s", self.base, e)
-            self.server.set_aborted(self.rejected_result(), text=str(e))
-            return
-        try:
-            self._follow(self.gripper.start(sim_goal))
-        except rospy.ROSException:
-            if not rospy.is_shutdown():
-                raise  # shutting down: the goal was aborted, the topics are gone
-
-    def _follow(self, ticket):
-        """Waits for the goal's report, relaying preemption, cancel and feedback."""
-        next_feedback = 0.0
-        while not ticket.done.wait(0.005):
-            if self.server.is_preempt_requested():
-                if not self.server.is_new_goal_available():
-                    self.gripper.cancel()  # a cancel: hold where the fingers are
-                ticket.done.wait(0.05)
-                self.server.set_preempted(self.result(ticket.report) if ticket.report else None,
-                                          text="preempted")
-                return
-            if rospy.is_shutdown():
-                self.server.set_aborted(text="simulator shutting down")
-                return
-            now = self.gripper.sim_time()
-            if now >= next_feedback:
-                next_feedback = now + FEEDBACK_PERIOD
-                fb = self.feedback()
-                if fb is not None:
-                    self.server.publish_feedback(fb)
-        report = ticket.report
-        result = self.result(report)
-        if report.outcome == Outcome.SUCCEEDED:
-            self.server.set_succeeded(result)
-        elif report.outcome == Outcome.PREEMPTED:
-            self.server.set_preempted(result, text=report.text or "preempted")
-        else:
-            self.server.set_aborted(result, text=report.text or "aborted")
-
-
-class NoeticEndpoint(GripperEndpoint):
-    """Interface B (the noetic-era driver): radians, effort 0..1, feedback, 3 s rule."""
-
-    def goal_from_msg(self, cmd):
-        return interface.noetic_goal_from_msg(cmd)
-
-    def result(self, report):
-        return interface.noetic_result_from_report(report, self.gripper.stroke)
-
-    def rejected_result(self):
-        g = self.gripper
-        with g.lock:
-            return interface.noetic_result_for_rejected(g.closure(), g.controller.mean_torque(),
-                                                        g.stroke)
-
-    def feedback(self):
-        g = self.gripper
-        return interface.noetic_feedback(g.closure(), g.controller.mean_torque(), g.stroke)
-
-
 class SimNode:
-    def __init__(self):
-        self.interface = rospy.get_param("~interface", "driver")
-        if self.interface not in INTERFACES:
-            raise ValueError("unknown interface %r; valid: %s" % (self.interface,
-                                                                 ", ".join(INTERFACES)))
-        grippers, bases, self.ns = self._gripper_params()
-        rospy.get_param("~port", "/dev/ttyUSB0")  # accepted and ignored, as DRV
-        rospy.get_param("~baud", 57600)
-        rospy.get_param("~baudrate", 57600)
-        engine = rospy.get_param("~engine", "bullet")
-        obj = rospy.get_param("~object", "soup_can")
-        scene_file = rospy.get_param("~scene", "")  # a scene file replaces ~object
-        model = rospy.get_param("~model", geometry.DEFAULT_MODEL)
-        mount = rospy.get_param("~mount", mounts.DEFAULT_MOUNT)
-        gui = bool(rospy.get_param("~gui", False))
-        self.rate = float(rospy.get_param("~real_time_factor", 1.0))  # 0 = as fast as possible
-        self.calibrate_on_start = bool(rospy.get_param("~calibrate_on_start", True))
-        #: Gazebo's paused:=true: the physics paused once the node is ready.
-        self.start_paused = bool(rospy.get_param("~paused", False))
-        calibration = float(rospy.get_param("~calibration_duration", P.CALIBRATION_DURATION))
-        if not (math.isfinite(calibration) and calibration >= 0):
-            raise ValueError("~calibration_duration must be >= 0 s, got %r" % calibration)
-        self.clock_rate = float(rospy.get_param("~clock_rate", CLOCK_RATE))
-        if not (math.isfinite(self.clock_rate) and self.clock_rate > 0):
-            raise ValueError("~clock_rate must be positive, got %r" % self.clock_rate)
-        if engine not in backends.ENGINES:
-            raise ValueError("unknown engine %r; valid: %s" % (engine, ", ".join(backends.ENGINES)))
-        if not (math.isfinite(self.rate) and self.rate >= 0):
-            raise ValueError("~real_time_factor must be >= 0 (0 = unpaced), got %r" % self.rate)
-        if model not in geometry.MODELS:
-            raise ValueError("unknown model %r; valid: %s" % (model, ", ".join(geometry.MODELS)))
-        if mount not in mounts.MOUNTS:
-            raise ValueError("unknown mount %r; valid: %s" % (mount, ", ".join(mounts.MOUNTS)))
-        scene = objects.scene_for(scene_file or obj)
-        if scene_file:
-            obj = scene_file
-        rules = "noetic" if self.interface == "noetic" else "driver"
-        self.engine = engine
-        self.sim = Simulation(grippers, engine=engine, scene=scene, gui=gui, interface=rules,
-                              calibration_duration=calibration, model=model, mount=mount)
+    """The simulator as the driver's node: the Simulation, one endpoint per gripper (and
+    the arm's), the relay of every period's topics, the world's services and the
+    physics thread."""
+
+    def __init__(self, config=None):
+        self.config = config = config or NodeConfig.from_params(rospy.get_param)
+        self.units = interface.UNITS[config.interface]
+        self.engine = config.engine
+        self.rate = config.real_time_factor
+        self.sim = Simulation(config.servo_ids, engine=config.engine,
+                              scene=named.scene_for(config.scene), gui=config.gui,
+                              interface=config.interface,
+                              calibration_duration=config.calibration_duration,
+                              model=config.model, mount=config.mount)
         if not rospy.has_param("robot_description"):  # sim.launch sets it from urdf/
-            with open(build_urdf.description_urdf(model, mount)) as f:
+            with open(build_urdf.description_urdf(config.model, config.mount)) as f:
                 rospy.set_param("robot_description", f.read())
         #: True when this node sets its own rospy time (own_clock): at every /clock message.
         self.own_time = own_clock()
@@ -305,78 +119,23 @@ class SimNode:
         self.diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         self.performance = publishing.publisher(PERFORMANCE_TOPIC, DiagnosticStatus)
         self._last_performance = None  # (wall, sim, engine seconds) at the last message
-        kind = NoeticEndpoint if self.interface == "noetic" else GripperEndpoint
-        self.endpoints = [kind(g, bases[g.name]) for g in self.sim.grippers.values()]
+        self.endpoints = [GripperEndpoint(self.sim.grippers[g.name], g.action, self.units)
+                          for g in config.grippers]
         #: The arm's FollowJointTrajectory server (mount iiwa; sake_sim.ros.arm).
-        self.arms = []
-        if mount == "iiwa":
-            if len(self.endpoints) > 1:
-                raise ValueError("mount iiwa carries one gripper; ~grippers names %d"
-                                 % len(self.endpoints))
-            self.arms = [arm_ros.ArmEndpoint(g) for g in self.sim.grippers.values()]
+        self.arms = ([arm_ros.ArmEndpoint(g) for g in self.sim.grippers.values()]
+                     if config.mount in mounts.ARMS else [])
         self.several = len(self.endpoints) > 1
-        # The topics published every period go out through the relay process
-        # (ros/relay.py): /clock, the joint states, the objects' poses, the arm's state.
-        channels = [relay.Channel("clock", "/clock")]
-        self._clock_channel = 0
-        self._joint_channels = {}
-        if self.interface == "noetic":  # B's driver's own one-joint topic per gripper
-            for ep in self.endpoints:
-                self._joint_channels[ep.gripper.name] = len(channels)
-                channels.append(relay.Channel(
-                    "joints", "/%s/joint_states" % self.ns[ep.gripper.name],
-                    names=[interface.NOETIC_JOINT], fields=("position",)))
-        # Every joint of the model on /joint_states, on both interfaces: what
-        # robot_state_publisher (and RViz, MoveIt) read the fingers' tf from.
-        names_all = []
-        for ep in self.endpoints:
-            prefix = ep.gripper.name + "/" if self.several else ""
-            names_all += [prefix + n for n in names.FINGER_JOINTS
-                          + ep.gripper.backend.mount_joints]
-        self._joint_channels[None] = len(channels)
-        channels.append(relay.Channel("joints", rospy.resolve_name("joint_states"),
-                                      names=names_all))
-        self._object_channels = []
-        for ep in self.endpoints:
-            for name in ep.objects:
-                self._object_channels.append(len(channels))
-                channels.append(relay.Channel(
-                    "pose", rospy.resolve_name("%s/objects/%s" % (ep.base, name)),
-                    frame=WORLD_FRAME))
-        # Each object's frame in tf too (world -> <object name>), where one tf tree holds
-        # them and the robot (one gripper: the world -> root transform below).
-        self._objects_tf_channel = None
-        if not self.several and self.endpoints[0].objects:
-            self._objects_tf_channel = len(channels)
-            channels.append(relay.Channel("tf", "/tf", names=self.endpoints[0].objects,
-                                          frame=WORLD_FRAME))
-        self._arm_channels = []
-        for arm in self.arms:
-            self._arm_channels.append(len(channels))
-            channels.append(relay.Channel("controller", rospy.resolve_name(arm_ros.STATE_TOPIC),
-                                          names=iiwa.JOINTS))
-        self.relay = relay.Relay(channels, rospy.get_name())
-        # The model's root in the world on /tf_static (latched, as tf2_ros's static
-        # broadcaster sends it; robot_state_publisher gives the links below the root), so
-        # that the objects' poses and the robot's frames meet in one tf tree. One gripper
-        # only: several have prefixed joint names, and robot_description describes one.
-        self.world_tf = None
-        if not self.several:
-            backend = self.endpoints[0].gripper.backend
-            self.world_tf = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
-            start = rospy.Time.from_sec(self.sim.time)
-            self.world_tf.publish(TFMessage([root_transform(backend, start)]))
-            # the objects and the table for RViz, in the objects' frames (ros/visuals.py)
-            self.markers = rospy.Publisher("%s/objects/%s" % (self.endpoints[0].base, MARKERS),
-                                           MarkerArray, queue_size=1, latch=True)
-            self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
-        self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
+        # The topics published every period go out through the relay process.
+        self.layout = ChannelLayout(self.endpoints, self.arms, self.units,
+                                    {g.name: g.namespace for g in config.grippers},
+                                    rospy.resolve_name, WORLD_FRAME, arm_ros.STATE_TOPIC)
+        self.relay = relay.Relay(self.layout.channels, rospy.get_name())
+        self._publish_world()
         self._stop = threading.Event()
         # ~pause_physics / ~unpause_physics, as Gazebo's; paused:=true without a startup
         # calibration: sim time stays at its start until ~unpause_physics
-        self.pause = Pause(paused=self.start_paused and not self.calibrate_on_start)
-        self.pause_srv = rospy.Service("~pause_physics", Empty, self.on_pause_physics)
-        self.unpause_srv = rospy.Service("~unpause_physics", Empty, self.on_unpause_physics)
+        self.pause = Pause(paused=config.paused and not config.calibrate_on_start)
+        self._advertise_world_services()
         #: The action servers' periodic status, woken by the physics loop (ros/status.py).
         self.status = StatusTicker(self.sim.period)
         self._reported, self._stalls = {}, {}  # the last fault / lift stall logged, per gripper
@@ -384,8 +143,30 @@ class SimNode:
         self._fault_log = RepeatedLog(FAULT_LOG_PERIOD)
         self.thread = threading.Thread(target=self.loop, name="sake_sim_physics", daemon=True)
         rospy.loginfo("sake_sim: %d gripper(s) %s (%s model, %s mount) on %s over %s, "
-                      "interface %s", len(grippers), list(grippers), model, mount, engine, obj,
-                      self.interface)
+                      "interface %s", len(self.endpoints), list(config.servo_ids),
+                      config.model, config.mount, config.engine, config.scene, config.interface)
+
+    def _publish_world(self):
+        """The model's root in the world on /tf_static (latched, as tf2_ros's static
+        broadcaster sends it; robot_state_publisher gives the links below the root), so
+        that the objects' poses and the robot's frames meet in one tf tree, and the
+        objects' markers for RViz. One gripper only: several have prefixed joint names,
+        and robot_description describes one."""
+        self.world_tf = None
+        if self.several:
+            return
+        backend = self.endpoints[0].gripper.backend
+        self.world_tf = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        start = rospy.Time.from_sec(self.sim.time)
+        self.world_tf.publish(TFMessage([root_transform(backend, start)]))
+        self.markers = rospy.Publisher("%s/objects/%s" % (self.endpoints[0].base, MARKERS),
+                                       MarkerArray, queue_size=1, latch=True)
+        self.markers.publish(visuals.object_markers(backend.scene, WORLD_FRAME, start))
+
+    def _advertise_world_services(self):
+        self.reset_srv = rospy.Service("~reset_world", Empty, self.on_reset_world)
+        self.pause_srv = rospy.Service("~pause_physics", Empty, self.on_pause_physics)
+        self.unpause_srv = rospy.Service("~unpause_physics", Empty, self.on_unpause_physics)
 
     def on_reset_world(self, _req):
         """Every gripper's world back to the scene's initial state (SimGripper.reset_world):
@@ -419,30 +200,10 @@ class SimNode:
             rospy.loginfo("sake_sim: physics running again at %.2f s", self.sim.time)
         return EmptyResponse()
 
-    def _gripper_params(self):
-        """Gripper names -> servo ids, action names, namespaces, per interface."""
-        if self.interface == "driver":
-            grippers = rospy.get_param("~grippers", {"main": [1]})
-            if not isinstance(grippers, dict) or not grippers:
-                raise ValueError("~grippers must be a dict name -> [servo ids], got %r"
-                                 % (grippers,))
-            return grippers, {n: "/ezgripper/" + n for n in grippers}, {}
-        count = int(rospy.get_param("~no_of_grippers", 1))
-        grippers, bases, ns = {}, {}, {}
-        for i in range(1, count + 1):
-            key = "~gripper_%d/" % i
-            action = rospy.get_param(key + "action_name", "gripper_cmd")
-            robot_ns = rospy.get_param(key + "robot_ns", "ezgripper_single_mount")
-            name = "%s/%s" % (robot_ns, action)
-            grippers[name] = rospy.get_param(key + "servo_ids", [1])
-            bases[name] = "/%s/ezgripper_controller/%s" % (robot_ns, action)
-            ns[name] = robot_ns
-        return grippers, bases, ns
-
     def run(self):
         rospy.on_shutdown(self.shutdown)
         self.thread.start()
-        if self.calibrate_on_start:  # like the real node: calibrate and open, then advertise
+        if self.config.calibrate_on_start:  # like the real node: calibrate and open, then advertise
             for ep in self.endpoints:
                 done = ep.gripper.calibrate()
                 while not done.wait(0.05) and not rospy.is_shutdown():
@@ -450,10 +211,10 @@ class SimNode:
         for ep in self.endpoints + self.arms:
             ep.start()
             self.status.take_over(ep.action_server)
-        if self.start_paused:
+        if self.config.paused:
             self.on_pause_physics(None)  # (after the startup calibration; else already)
         rospy.loginfo("sake_sim: ready%s", " (paused: call %s to run)" % (
-            rospy.resolve_name("~unpause_physics"),) if self.start_paused else "")
+            rospy.resolve_name("~unpause_physics"),) if self.config.paused else "")
         rospy.spin()
 
     def shutdown(self):
@@ -478,116 +239,122 @@ class SimNode:
         self.relay.close()
 
     def loop(self):
+        """The physics thread: a period of every gripper, then what is due of the topics
+        (/clock, joint states, the arm's state, diagnostics), paced against the wall."""
         dt = self.sim.period
-        rate = NOETIC_JOINT_STATE_RATE if self.interface == "noetic" else JOINT_STATE_RATE
-        js_every = ticks(1.0 / rate, dt)
-        diag_every = ticks(DIAGNOSTICS_PERIOD, dt)
-        clock_every = ticks(1.0 / self.clock_rate, dt)
-        arm_every = ticks(1.0 / arm_ros.STATE_RATE, dt)
+        every = {"joints": ticks(1.0 / self.units.joint_state_rate, dt),
+                 "diagnostics": ticks(DIAGNOSTICS_PERIOD, dt),
+                 "clock": ticks(1.0 / self.config.clock_rate, dt),
+                 "arm": ticks(1.0 / arm_ros.STATE_RATE, dt)}
         pacer = Pacer(self.rate, self.sim.time, warn=lambda text: rospy.logwarn("sake_sim: " + text))
         n = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
             if self.pause.requested:
-                rospy.loginfo("sake_sim: physics paused at %.2f s", self.sim.time)
-                self.pause.hold(PAUSED_STATUS_PERIOD, self.status.tick_all,
-                                lambda: self._stop.is_set() or rospy.is_shutdown())
-                pacer.restart(self.sim.time)
-                self._last_performance = None  # (its next factor would count the pause)
+                self._hold_paused(pacer)
                 continue
-            try:
-                self.sim.step()  # recovers from divergences itself (SimGripper.faults)
-            except Exception as e:  # an engine fault: say so, end goals, stop
-                rospy.logfatal("sake_sim: simulation stopped: %s", e)
-                for g in self.sim.grippers.values():
-                    g.abort_all()
-                rospy.signal_shutdown("simulation failed: %s" % e)
+            if not self._step():
                 return
             n += 1
             for arm in self.arms:
                 arm.after_step()
             self.status.tick(n)
-            for g in self.sim.grippers.values():
-                if len(g.faults) and g.faults[-1] is not self._reported.get(g.name):
-                    self._reported[g.name] = g.faults[-1]
-                    line = self._fault_log.line(g.faults[-1][1], time.monotonic())
-                    if line is not None:
-                        rospy.logerr("sake_sim: gripper %s: %s", g.name, line)
-                stalled = g.controller.lift_stalled
-                if stalled is not None and self._stalls.get(g.name) != stalled:
-                    self._stalls[g.name] = stalled
-                    rospy.logwarn("sake_sim: gripper %s: the mount is blocked with the palm at "
-                                  "%.3f m and stopped there", g.name, stalled)
-            if n % clock_every == 0 or n % js_every == 0:
-                now = self.sim.time
-                stamp = rospy.Time.from_sec(now)
-                try:
-                    if self.own_time:
-                        set_time(stamp)
-                    present = {self._clock_channel: ()}
-                    if n % js_every == 0:
-                        self.publish_states(stamp, present)
-                    if n % arm_every == 0:
-                        for arm, channel in zip(self.arms, self._arm_channels):
-                            present[channel] = arm.state_values()
-                    self.relay.publish(now, present)
-                    if n % diag_every == 0:
-                        self.publish_diagnostics(stamp)
-                        self.publish_performance()
-                except relay.RelayError as e:
-                    if rospy.is_shutdown() or self._stop.is_set():
-                        return
-                    rospy.logfatal("sake_sim: %s; stopping (no /clock without it)", e)
-                    for g in self.sim.grippers.values():
-                        g.abort_all()
-                    rospy.signal_shutdown(str(e))
-                    return
-                except rospy.ROSException:
-                    # rospy closes every topic in its own shutdown hook, possibly while
-                    # this thread is between its shutdown check and a publish.
-                    if rospy.is_shutdown() or self._stop.is_set():
-                        return
-                    raise
+            self._log_faults()
+            if (n % every["clock"] == 0 or n % every["joints"] == 0) and not self._publish(n, every):
+                return
             pacer.after_step(self.sim.time)
+
+    def _hold_paused(self, pacer):
+        rospy.loginfo("sake_sim: physics paused at %.2f s", self.sim.time)
+        self.pause.hold(PAUSED_STATUS_PERIOD, self.status.tick_all,
+                        lambda: self._stop.is_set() or rospy.is_shutdown())
+        pacer.restart(self.sim.time)
+        self._last_performance = None  # (its next factor would count the pause)
+
+    def _step(self):
+        """One period; False when the engine failed (the goals ended, the node stopping)."""
+        try:
+            self.sim.step()  # recovers from divergences itself (SimGripper.faults)
+            return True
+        except Exception as e:  # an engine fault: say so, end goals, stop
+            rospy.logfatal("sake_sim: simulation stopped: %s", e)
+            self._stop_with("simulation failed: %s" % e)
+            return False
+
+    def _stop_with(self, reason):
+        for g in self.sim.grippers.values():
+            g.abort_all()
+        rospy.signal_shutdown(reason)
+
+    def _log_faults(self):
+        """A recovered divergence (once per cause, then counted) and a blocked mount."""
+        for g in self.sim.grippers.values():
+            if len(g.faults) and g.faults[-1] is not self._reported.get(g.name):
+                self._reported[g.name] = g.faults[-1]
+                line = self._fault_log.line(g.faults[-1][1], time.monotonic())
+                if line is not None:
+                    rospy.logerr("sake_sim: gripper %s: %s", g.name, line)
+            stalled = g.controller.lift_stalled
+            if stalled is not None and self._stalls.get(g.name) != stalled:
+                self._stalls[g.name] = stalled
+                rospy.logwarn("sake_sim: gripper %s: the mount is blocked with the palm at "
+                              "%.3f m and stopped there", g.name, stalled)
+
+    def _publish(self, n, every):
+        """What is due at period ``n``; False when the node must stop (the relay died)."""
+        now = self.sim.time
+        stamp = rospy.Time.from_sec(now)
+        try:
+            if self.own_time:
+                set_time(stamp)
+            present = {self.layout.clock: ()}
+            if n % every["joints"] == 0:
+                self.publish_states(stamp, present)
+            if n % every["arm"] == 0:
+                for arm, channel in zip(self.arms, self.layout.arms):
+                    present[channel] = arm.state_values()
+            self.relay.publish(now, present)
+            if n % every["diagnostics"] == 0:
+                self.publish_diagnostics(stamp)
+                self.publish_performance()
+        except relay.RelayError as e:
+            if rospy.is_shutdown() or self._stop.is_set():
+                return False
+            rospy.logfatal("sake_sim: %s; stopping (no /clock without it)", e)
+            self._stop_with(str(e))
+            return False
+        except rospy.ROSException:
+            # rospy closes every topic in its own shutdown hook, possibly while
+            # this thread is between its shutdown check and a publish.
+            if rospy.is_shutdown() or self._stop.is_set():
+                return False
+            raise
+        return True
 
     def publish_states(self, stamp, present):
         """The joint states and the objects' poses into ``present`` (the relay's
         {channel: values}); the proximity sensors' Range topics, while listened to."""
-        joints = []
-        objects = iter(self._object_channels)
+        readings = []
         for ep in self.endpoints:
-            g = ep.gripper
-            with g.lock:
-                b = g.backend
-                q, qd, tau = b.joint_positions(), b.joint_velocities(), b.joint_efforts()
-                mount_q, mount_qd = b.mount_positions(), b.mount_velocities()
-                dist = g.controller.sensor_distances
-                poses = {name: b.object_pose(name) for name in ep.objects}
-            # Sensors are sampled only for Algorithm 1 unless a Range topic is listened to
-            # (a lazy publisher); a sensor not sampled yet (NaN) is not published.
-            listened = [pub.get_num_connections() > 0 for pub in ep.ranges]
-            g.controller.sense_all = any(listened)
-            for pub, frame, d, on in zip(ep.ranges, names.SENSORS, dist, listened):
-                if not on or math.isnan(d):
-                    continue
-                r = Range(radiation_type=Range.INFRARED, field_of_view=0.0,
-                          min_range=0.0, max_range=P.PROXIMITY_RANGE,
-                          range=d if d <= P.PROXIMITY_RANGE else math.inf)
-                r.header.stamp, r.header.frame_id = stamp, frame
-                pub.publish(r)
-            for name in ep.objects:
-                xyz, quat = poses[name]
-                present[next(objects)] = tuple(xyz) + tuple(quat)
-            if self._objects_tf_channel is not None:
-                present[self._objects_tf_channel] = [v for name in ep.objects
-                                                     for part in poses[name] for v in part]
-            if self.interface == "noetic":
-                present[self._joint_channels[g.name]] = interface.noetic_joint_positions(
-                    C.tendon_closure(q), g.stroke)
-            joints.append((list(q) + list(mount_q), list(qd) + list(mount_qd),
-                           list(tau) + [0.0] * len(mount_q)))
-        present[self._joint_channels[None]] = (
-            [v for p, _, _ in joints for v in p] + [v for _, w, _ in joints for v in w]
-            + [v for _, _, e in joints for v in e])
+            with ep.gripper.lock:
+                reading = GripperReading(ep.gripper, ep.objects)
+            self._publish_ranges(ep, reading.distances, stamp)
+            readings.append((ep, reading))
+        self.layout.put_states(present, readings)
+
+    @staticmethod
+    def _publish_ranges(ep, distances, stamp):
+        """Sensors are sampled only for Algorithm 1 unless a Range topic is listened to
+        (a lazy publisher); a sensor not sampled yet (NaN) is not published."""
+        listened = [pub.get_num_connections() > 0 for pub in ep.ranges]
+        ep.gripper.controller.sense_all = any(listened)
+        for pub, frame, d, on in zip(ep.ranges, names.SENSORS, distances, listened):
+            if not on or math.isnan(d):
+                continue
+            r = Range(radiation_type=Range.INFRARED, field_of_view=0.0,
+                      min_range=0.0, max_range=P.PROXIMITY_RANGE,
+                      range=d if d <= P.PROXIMITY_RANGE else math.inf)
+            r.header.stamp, r.header.frame_id = stamp, frame
+            pub.publish(r)
 
     def publish_performance(self):
         """The real-time factor and the engine's share since the last message, and the
@@ -656,7 +423,7 @@ def main():
     sys.setswitchinterval(SWITCH_INTERVAL)
     rospy.init_node("ezgripper")  # a launch file's name= overrides (interface B: ezgripper_controller)
     try:
-        node = SimNode()
+        node = SimNode(NodeConfig.from_params(rospy.get_param))
     except (ValueError, relay.RelayError) as e:
         rospy.logfatal("sake_sim: %s", e)
         raise SystemExit(2)

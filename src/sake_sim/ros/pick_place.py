@@ -24,7 +24,9 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from sake_sim.gripper import params as P
 from sake_sim.model.names import PALM_LINK
-from sake_sim.mounts import iiwa, kinematics
+from sake_sim.model import iiwa
+from sake_sim.mounts import kinematics
+from sake_sim.mounts.iiwa import PALM_ROTATION
 from sake_sim.ros.arm import ACTION as ARM_ACTION
 from sake_sim.scenes import objects
 
@@ -97,7 +99,7 @@ class PickPlace:
 
     def ik(self, palm, seed):
         target = tuple(a - b for a, b in zip(palm, iiwa.BASE_POSITION))
-        q = self.kin.inverse(target, iiwa.PALM_ROTATION, seed)
+        q = self.kin.inverse(target, PALM_ROTATION, seed)
         if q is None:
             raise RuntimeError("no inverse kinematics for the palm at %s" % (palm,))
         return q

@@ -14,7 +14,7 @@ due. Nothing a client sees changes: the status lists, their rate, their stamps.
 """
 import threading
 
-from sake_sim.gripper.controller import ticks
+from sake_sim.orchestration.controller import ticks
 
 #: How long the ticker's thread waits for a wake before looking at the shutdown
 #: flag again, s of wall time. CHOSEN: rospy's own sleepers wait 0.5 s at a time.

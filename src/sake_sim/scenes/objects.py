@@ -165,19 +165,6 @@ def object_spec(name, base_dir=None):
                      % (name, ", ".join(object_names())))
 
 
-def scene_for(name, position_noise=0.0, palm_clearance=P.PALM_CLEARANCE, yaw_noise=0.0):
-    """The scene named on the command line: a YCB object, ``empty``, a URDF path, or a
-    scene file (``.yaml``/``.yml``, see load_scene)."""
-    check_clearance(palm_clearance)
-    if name in (None, "", "empty", "none"):
-        return Scene([], position_noise)
-    if isinstance(name, str) and name.endswith((".yaml", ".yml")):
-        from sake_sim.scenes.scene_file import load_scene
-        return load_scene(name, position_noise, palm_clearance, yaw_noise)
-    return Scene([object_spec(name)], position_noise, palm_clearance=palm_clearance,
-                 yaw_noise=yaw_noise)
-
-
 class Table:
     """A fixed box standing on the floor: ``size`` (x, y, z) m, its centre at ``position``
     (x, y) m. The engines make it a static body beside the floor."""

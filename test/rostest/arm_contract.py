@@ -15,7 +15,7 @@ from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from rostest_helpers import JointWatcher, action_client, static_transforms, wait_until_active
-from sake_sim.mounts import iiwa
+from sake_sim.model import iiwa
 
 ACTION = "/iiwa/PositionJointInterface_trajectory_controller/follow_joint_trajectory"
 STATE = "/iiwa/PositionJointInterface_trajectory_controller/state"

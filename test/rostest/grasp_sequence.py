@@ -16,7 +16,7 @@ from visualization_msgs.msg import MarkerArray
 
 from rostest_helpers import (ACTION, JointWatcher, action_client, connected, static_transforms,
                              wait_for_joint, wait_until_active)
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.named import scene_for
 
 LIFT_JOINT = "left_ezgripper_lift"
 RESET = "/ezgripper/reset_world"  # the node's ~reset_world (sim.launch names it ezgripper)

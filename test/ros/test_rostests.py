@@ -1,4 +1,4 @@
-"""Every test/*.test, run by rostest under its own master, counted here by pytest."""
+"""Every test/rostest/*.test, run by rostest under its own master, counted here by pytest."""
 import glob
 import os
 import subprocess
@@ -10,7 +10,7 @@ from rosenv import ROOT, ros_env
 
 pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
 
-TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "*.test")))
+TESTS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "test", "rostest", "*.test")))
 #: The node's real-time factor in every rostest (each .test's real_time_factor default,
 #: checked below; catkin's run_tests runs them without arguments). CHOSEN:
 #: fast, yet the same on any host. The clients' bounds are in sim time (a result within
@@ -29,7 +29,7 @@ def test_there_are_rostests():
 
 @pytest.mark.parametrize("launch", TESTS)
 def test_every_rostest_paces_the_node_at_the_tests_pace(launch):
-    root = ET.parse(os.path.join(ROOT, "test", launch)).getroot()
+    root = ET.parse(os.path.join(ROOT, "test", "rostest", launch)).getroot()
     pace = {a.get("name"): a.get("default") for a in root.findall("arg")}.get("real_time_factor")
     assert pace is not None and float(pace) == PACE, (launch, pace)
     used = [e for e in root.iter() if e.get("name") == "real_time_factor" and e.get("value")]

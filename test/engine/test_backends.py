@@ -7,14 +7,14 @@ import pytest
 from sake_sim import backends
 from sake_sim.backends.base import PhysicsError
 from sake_sim.compare.fidelity import finger_forces
-from sake_sim.compare.trial import run_trial, tip_gap
-from sake_sim.gripper import command as C
+from sake_sim.orchestration.trial import run_trial, tip_gap
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import names
-from sake_sim.mounts import cartesian
-from sake_sim.scenes.objects import YCB, scene_for
+from sake_sim.model.mounts import LIFT_JOINT
+from sake_sim.scenes.objects import YCB
+from sake_sim.scenes.named import scene_for
 
 ENGINES = backends.ENGINES
 
@@ -171,7 +171,7 @@ def test_sensors_stay_quiet_in_free_space_and_on_the_gripper_itself(engine):
 
 def _face_point(b, sensor, depth):
     """World point ``depth`` out of a sensor's face, on its ray."""
-    from sake_sim.compare.metrics import rotate
+    from sake_sim.orchestration.metrics import rotate
     (x, y, z), q = b.link_pose(sensor)
     d = rotate(q, (depth, 0.0, 0.0))
     return (x + d[0], y + d[1], z + d[2])
@@ -210,7 +210,7 @@ def test_a_sensor_sees_a_mesh_object(engine, model):
     through Bullet's ray cast, which misses a MeshShape (a ray through a 10 cm box
     mesh "hit" 14 cm below it), so they meet the URDF's triangles there: before,
     DART's sensors never saw such an object."""
-    cube = os.path.join(os.path.dirname(__file__), "assets", "cube_20mm.urdf")
+    cube = os.path.join(os.path.dirname(os.path.dirname(__file__)), "assets", "cube_20mm.urdf")
     b = backends.create(engine, model=model)
     b.load(scene_for(cube))
     name = b.scene.objects[0].name
@@ -443,7 +443,7 @@ def test_moving_the_palm_does_not_swing_the_open_fingers(engine):
 def test_the_lifts_velocity_motor_moves_the_palm_up(engine):
     b = backends.create(engine)
     b.load(scene_for("empty"))
-    assert b.mount_joints == (cartesian.LIFT_JOINT,)
+    assert b.mount_joints == (LIFT_JOINT,)
     z0 = b.link_pose(names.PALM_LINK)[0][2]
     b.set_mount_velocities((0.05,), (P.LIFT_FORCE,))
     for _ in range(100):

@@ -6,7 +6,7 @@ from visualization_msgs.msg import Marker
 
 from rosenv import ROOT
 from sake_sim.ros import visuals
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.named import scene_for
 from sake_sim.scenes.scene_file import load_scene
 
 

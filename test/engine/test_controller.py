@@ -8,9 +8,9 @@ from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
 from sake_sim.gripper.servo import GearTrain
-from sake_sim.gripper.controller import GripperController, reference_speed
+from sake_sim.orchestration.controller import GripperController, reference_speed
 from sake_sim.gripper.driver import Goal
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.named import scene_for
 
 
 def test_reference_speed_follows_what_the_motor_can_do_at_the_effort():

@@ -169,10 +169,14 @@ class DriverContract(unittest.TestCase):
             self.assertAlmostEqual(a, b, delta=0.03)  # then it holds
 
     def test_10_malformed_goals_get_a_terminal_state_and_the_node_keeps_serving(self):
+        self.assertEqual(self.send(100.0, 50.0)[0], GoalStatus.SUCCEEDED)  # open
         for bad in ((math.nan, 50.0), (50.0, math.inf), (-math.inf, 10.0)):
-            state, _ = self.send(*bad, timeout=5.0)
+            state, res = self.send(*bad, timeout=5.0)
             self.assertEqual(state, GoalStatus.ABORTED)
             self.assertIn("finite", self.client.get_goal_status_text())
+            # where the fingers are, in A's percent: open, on the calibrated stroke
+            self.assertAlmostEqual(res.position, 100.0, delta=3.0)
+            self.assertFalse(res.reached_goal)
         state, _ = self.send(150.0, 300.0)  # out of range: clamped, as the real driver
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         # fingers() reads a joint_states newer than the result (a partly open reading in

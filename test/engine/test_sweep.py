@@ -1,10 +1,10 @@
-"""Where sweeps run (sake_sim.sweep): the process pool and Ray give the same trials, and a
+"""Where sweeps run (sake_sim.orchestration.sweep): the process pool and Ray give the same trials, and a
 failing trial is reported in its place without ending the sweep."""
 import math
 
 import pytest
 
-from sake_sim import sweep
+from sake_sim.orchestration import sweep
 from sake_sim.compare import cli
 from sake_sim.compare.variants import resolve
 

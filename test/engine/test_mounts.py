@@ -10,15 +10,17 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from sake_sim import backends, mounts
-from sake_sim.compare import metrics as M
-from sake_sim.compare.trial import run_trial
+from sake_sim import backends
+from sake_sim.orchestration import metrics as M
+from sake_sim.orchestration.trial import run_trial
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.model import build_urdf, names
-from sake_sim.mounts import cartesian, iiwa
-from sake_sim.scenes.objects import scene_for
+from sake_sim.model import iiwa as arm
+from sake_sim.model import mounts as described
+from sake_sim.mounts import iiwa
+from sake_sim.scenes.named import scene_for
 
 
 @pytest.fixture(params=backends.ENGINES)
@@ -37,9 +39,9 @@ def palm(b):
 
 
 def test_the_backend_drives_the_mount_joints_its_model_declares(engine):
-    for mount, joints in (("lift", (cartesian.LIFT_JOINT,)),
-                          ("gantry", (cartesian.GANTRY_X_JOINT, cartesian.GANTRY_Y_JOINT,
-                                      cartesian.LIFT_JOINT))):
+    for mount, joints in (("lift", (described.LIFT_JOINT,)),
+                          ("gantry", (described.GANTRY_X_JOINT, described.GANTRY_Y_JOINT,
+                                      described.LIFT_JOINT))):
         b = backends.create(engine, mount=mount)
         b.load(scene_for("empty"))
         assert b.mount_joints == joints
@@ -48,7 +50,7 @@ def test_the_backend_drives_the_mount_joints_its_model_declares(engine):
 
 
 @pytest.mark.parametrize("mount, root", (("lift", "left_ezgripper_mount"),
-                                         ("iiwa", iiwa.LINKS[0])))
+                                         ("iiwa", arm.LINKS[0])))
 def test_the_backend_says_where_its_models_root_stands_in_the_world(engine, mount, root):
     """(The node's world -> root transform on /tf_static.) It is the engine's own pose
     of that link: where the mount placed the model, upright."""
@@ -56,7 +58,7 @@ def test_the_backend_says_where_its_models_root_stands_in_the_world(engine, moun
     try:
         assert b.root_link == root
         expected = (0.0, 0.0, scene_for("soup_can").mount_height) if mount == "lift" \
-            else iiwa.BASE_POSITION
+            else arm.BASE_POSITION
         assert b.root_position == pytest.approx(expected, abs=1e-12)
         position, orientation = b.link_pose(root)
         assert position == pytest.approx(b.root_position, abs=1e-9)
@@ -105,7 +107,7 @@ def test_the_gantry_moves_its_axes_together_on_one_straight_line(engine):
 def test_a_palm_target_outside_the_travel_is_clipped(engine):
     b, c = make(engine, "gantry")
     x, y, z = c.move_palm(2.0, -2.0, -5.0)
-    assert (x, y) == (cartesian.GANTRY_TRAVEL, -cartesian.GANTRY_TRAVEL)
+    assert (x, y) == (described.GANTRY_TRAVEL, -described.GANTRY_TRAVEL)
     assert z == pytest.approx(c.lowest_lift())  # the palm's face on the floor
 
 
@@ -120,7 +122,7 @@ def test_the_lift_moves_only_along_z(engine):
     assert c.move_palm(0.0, 0.0, 0.05) == (0.0, 0.0, 0.05)
 
 
-@pytest.mark.parametrize("mount", mounts.MOUNTS)
+@pytest.mark.parametrize("mount", described.MOUNTS)
 def test_lift_to_is_move_palm_along_z(engine, mount):
     b, c = make(engine, mount)
     z0 = palm(b)[2]
@@ -190,20 +192,20 @@ def test_the_iiwa_model_has_kukas_published_speed_and_torque_limits():
     speeds_deg = (85, 85, 100, 75, 130, 135, 135)
     torques = (320, 320, 176, 176, 110, 40, 40)
     ranges_deg = (170, 120, 170, 120, 170, 120, 175)
-    for k, name in enumerate(iiwa.JOINTS):
+    for k, name in enumerate(arm.JOINTS):
         limit = joints[name].find("limit")
         assert float(limit.get("velocity")) == pytest.approx(math.radians(speeds_deg[k]), rel=1e-5)
         assert float(limit.get("effort")) == torques[k]
         assert float(limit.get("upper")) == pytest.approx(math.radians(ranges_deg[k]), rel=1e-5)
         assert float(limit.get("lower")) == -float(limit.get("upper"))
         assert joints[name].find("dynamics") is None  # no damping: the motors are the control
-    assert build_urdf.mount_joints(build_urdf.sim_urdf("boxes", "iiwa")) == iiwa.JOINTS
+    assert build_urdf.mount_joints(build_urdf.sim_urdf("boxes", "iiwa")) == arm.JOINTS
 
 
 def test_the_iiwa_meshes_are_in_the_package_with_convex_collision():
     root = ET.parse(build_urdf.description_urdf("boxes", "iiwa")).getroot()
     links = {l.get("name"): l for l in root.findall("link")}
-    for name in iiwa.LINKS:
+    for name in arm.LINKS:
         visual = links[name].find("visual/geometry/mesh").get("filename")
         collision = links[name].find("collision/geometry/mesh").get("filename")
         assert visual.startswith(build_urdf.PACKAGE_URI + "meshes/kuka_iiwa/")
@@ -243,7 +245,7 @@ def test_the_iiwa_moves_the_palm_on_a_line_within_kukas_joint_speeds(engine):
     assert not c.mount.moving and c.mount.stalled is None
     assert c.mount.palm_offset() == pytest.approx((0.1, 0.25, 0.05), abs=0.002)
     assert M.rotation_deg(quat0, b.link_pose(names.PALM_LINK)[1]) < 0.5  # orientation held
-    for f, limit in zip(fastest, iiwa.JOINT_SPEED_LIMITS):
+    for f, limit in zip(fastest, arm.JOINT_SPEED_LIMITS):
         assert f <= 1.02 * limit
     assert max(fastest) > 0.05  # it did move
 
@@ -264,7 +266,7 @@ def test_the_iiwa_grasps_lifts_holds_and_shakes_the_can(iiwa_trials, engine):
 
 
 def test_the_arm_moves_as_prescribed_and_the_gripper_rides_its_flange(engine):
-    """The engines move the arm's joints exactly as commanded (mounts.prescribed): the
+    """The engines move the arm's joints exactly as commanded (backends.prescribed): the
     palm the engine simulates sits where the arm's kinematics put the flange."""
     b, c = make(engine, "iiwa")
     c.move_palm(0.05, -0.1, 0.08)
@@ -272,12 +274,12 @@ def test_the_arm_moves_as_prescribed_and_the_gripper_rides_its_flange(engine):
         c.step()
     kin = iiwa.kinematics_of(b.urdf_path)
     p, _ = kin.forward(b.mount_positions())
-    expected = tuple(a + o for a, o in zip(p, iiwa.BASE_POSITION))
+    expected = tuple(a + o for a, o in zip(p, arm.BASE_POSITION))
     assert b.link_pose(names.PALM_LINK)[0] == pytest.approx(expected, abs=1e-3)
     link7 = kin.link_poses(b.mount_positions())[6]
     assert link7[0] == "iiwa_link_7"
     assert b.link_pose("iiwa_link_7")[0] == pytest.approx(
-        tuple(a + o for a, o in zip(link7[1], iiwa.BASE_POSITION)), abs=1e-6)
+        tuple(a + o for a, o in zip(link7[1], arm.BASE_POSITION)), abs=1e-6)
 
 
 def test_the_flange_carries_the_gripper_and_the_lifted_can(engine):
@@ -303,7 +305,7 @@ class _StubArm:
 
     def __init__(self, load):
         self.urdf_path = build_urdf.sim_urdf("boxes", "iiwa")
-        self.mount_joints = iiwa.JOINTS
+        self.mount_joints = arm.JOINTS
         self.mount_home = iiwa.HOME_SEED
         self.load, self.sent = load, None
 
@@ -326,7 +328,7 @@ def test_a_speed_change_is_scaled_to_kukas_torques_and_an_unholdable_load_stops_
     assert -1.4 < v[1] < -0.5  # it would need more than KUKA's 320 N m: accelerated less
     qdd = [x / P.CONTROL_PERIOD for x in v]
     tau = m.dynamics.torques(b.mount_home, [0.0] * 7, qdd, (0.0, 0.0, -10.0), (0.0, 0.0, 0.0))
-    assert max(abs(t) / lim for t, lim in zip(tau, iiwa.JOINT_TORQUE_LIMITS)) \
+    assert max(abs(t) / lim for t, lim in zip(tau, arm.JOINT_TORQUE_LIMITS)) \
         == pytest.approx(1.0, abs=0.01)
     assert m.overload is None
     b.load = ((0.0, 0.0, -2000.0), (0.0, 0.0, 0.0))  # 200 kg at the flange

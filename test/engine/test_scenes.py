@@ -8,10 +8,11 @@ from sake_sim import backends
 from sake_sim.gripper import params as P
 from sake_sim.model import names
 from sake_sim.scenes.extent import mesh_triangles, urdf_extent
-from sake_sim.scenes.objects import PALM_DEPTH, scene_for
+from sake_sim.scenes.objects import PALM_DEPTH
+from sake_sim.scenes.named import scene_for
 from sake_sim.scenes.scene_file import load_scene
 
-ASSETS = os.path.join(os.path.dirname(__file__), "assets")
+ASSETS = os.path.join(os.path.dirname(os.path.dirname(__file__)), "assets")
 PIPE = os.path.join(ASSETS, "pipe_90mm.urdf")
 CUBE = os.path.join(ASSETS, "cube_20mm.urdf")
 SCENE = os.path.join(ASSETS, "scene_two.yaml")
@@ -39,7 +40,7 @@ def test_a_urdf_object_stands_on_the_floor_and_the_palm_clears_its_top(path, hei
 
 def _lowest_point(engine_backend, name, path):
     """World z of the object's lowest collision point, from its pose and extent."""
-    from sake_sim.compare.metrics import rotate
+    from sake_sim.orchestration.metrics import rotate
     (x, y, z), q = engine_backend.object_pose(name)
     (x0, x1), (y0, y1), (z0, z1) = urdf_extent(path)
     return min(z + rotate(q, (cx, cy, cz))[2] for cx in (x0, x1) for cy in (y0, y1)

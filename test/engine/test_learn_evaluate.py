@@ -4,8 +4,8 @@ import csv
 
 import pytest
 
-from sake_sim import sweep
-from sake_sim.compare.trial import LIFT_HEIGHT
+from sake_sim.orchestration import sweep
+from sake_sim.orchestration.trial import LIFT_HEIGHT
 from sake_sim.learn import evaluate as ev
 from sake_sim.learn import policy as pol
 

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from sake_sim import backends
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Goal
 from sake_sim.learn import grasp_quality as G
 from sake_sim.learn import rewards as R
-from sake_sim.scenes.objects import YCB, scene_for
+from sake_sim.scenes.objects import YCB
+from sake_sim.scenes.named import scene_for
 
 HALF_WIDTH = 0.03  # m, half the width of a constructed box pinched along y
 SIZE = 0.05  # m, its torque scale

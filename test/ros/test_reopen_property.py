@@ -18,8 +18,8 @@ from hypothesis.stateful import RuleBasedStateMachine, initialize, rule, run_sta
 
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Goal
-from sake_sim.scenes import objects
-from sake_sim.simulation import Simulation
+from sake_sim.scenes import named
+from sake_sim.orchestration.simulation import Simulation
 
 pytestmark = pytest.mark.slow  # launches, rostests, builds, long physics: not in make test-fast
 
@@ -47,7 +47,7 @@ def machine(engine, interface, model="boxes"):
     class Reopen(RuleBasedStateMachine):
         @initialize(obj=st.sampled_from(["soup_can", "tennis_ball", "empty"]))
         def load(self, obj):
-            self.sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for(obj),
+            self.sim = Simulation({"main": [1]}, engine=engine, scene=named.scene_for(obj),
                                   interface=interface, calibration_duration=1.0, model=model)
             self.g = self.sim.grippers["main"]
 

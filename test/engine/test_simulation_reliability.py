@@ -6,13 +6,13 @@ import pytest
 from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Goal, Mode, Outcome
-from sake_sim.scenes import objects
-from sake_sim.simulation import Simulation
+from sake_sim.scenes import named, objects
+from sake_sim.orchestration.simulation import Simulation
 
 
 @pytest.fixture(params=["bullet", "dart"])
 def sim(request):
-    s = Simulation({"main": [1]}, engine=request.param, scene=objects.scene_for("soup_can"),
+    s = Simulation({"main": [1]}, engine=request.param, scene=named.scene_for("soup_can"),
                    calibration_duration=0.5)
     yield s
     s.close()

@@ -13,8 +13,8 @@ from sake_sim import backends
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
 from sake_sim.gripper.driver import Goal, Outcome
-from sake_sim.scenes.objects import scene_for
-from sake_sim.simulation import Simulation
+from sake_sim.scenes.named import scene_for
+from sake_sim.orchestration.simulation import Simulation
 
 ENGINES = backends.ENGINES
 INTERFACES = ("driver", "noetic")

@@ -11,10 +11,10 @@ from sake_sim import backends
 from sake_sim.backends.base import PhysicsError
 from sake_sim.gripper import command as C
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController
+from sake_sim.orchestration.controller import GripperController
 from sake_sim.gripper.driver import Driver, DriverRules, NoeticRules, Outcome, Report
 from sake_sim.model.geometry import DEFAULT_MODEL
-from sake_sim.mounts import DEFAULT_MOUNT
+from sake_sim.model.mounts import DEFAULT_MOUNT
 from sake_sim.scenes import validate
 
 

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from sake_sim.compare import metrics as M
+from sake_sim.orchestration import metrics as M
 from sake_sim.compare.cli import main
 
 
@@ -99,7 +99,7 @@ def test_a_tiny_comparison_writes_every_output(tmp_path):
 
 
 def test_same_seed_same_numbers():
-    from sake_sim.compare.trial import run_trial
+    from sake_sim.orchestration.trial import run_trial
     a, _ = run_trial("soup_can", "dart", seed=3)
     b, _ = run_trial("soup_can", "dart", seed=3)
     for k in ("slip_mm", "pushed_mm", "lifted_mm", "max_penetration_mm", "jitter_rms"):

@@ -9,13 +9,13 @@ import time
 
 from sake_sim import backends
 from sake_sim.gripper import params as P
-from sake_sim.gripper.controller import GripperController, ticks
+from sake_sim.orchestration.controller import GripperController, ticks
 from sake_sim.gripper.driver import Goal
-from sake_sim.compare import metrics as M
+from sake_sim.orchestration import metrics as M
 from sake_sim.model import names
 from sake_sim.model.geometry import DEFAULT_MODEL
-from sake_sim.mounts import DEFAULT_MOUNT
-from sake_sim.scenes.objects import scene_for
+from sake_sim.model.mounts import DEFAULT_MOUNT
+from sake_sim.scenes.named import scene_for
 
 LIFT_HEIGHT = 0.10  # m, the lift of the paper's sequence. CHOSEN: clear of the floor
 #: s, the lifted hold; the object's creep relative to the palm is measured over it.

@@ -3,7 +3,7 @@ import pytest
 
 import threading
 
-from sake_sim.pacing import BEHIND_WARNING, Pacer, Pause
+from sake_sim.orchestration.pacing import BEHIND_WARNING, Pacer, Pause
 
 
 class FakeWall:

@@ -6,8 +6,8 @@ import pytest
 
 from sake_sim import backends
 from sake_sim.gripper import params as P
-from sake_sim.scenes import objects, validate
-from sake_sim.simulation import Simulation
+from sake_sim.scenes import named, objects, validate
+from sake_sim.orchestration.simulation import Simulation
 
 CUBE = """<?xml version="1.0"?>
 <robot name="cube">
@@ -41,7 +41,7 @@ def test_a_sane_object_file_loads(tmp_path):
 def test_a_bad_object_file_is_refused_naming_file_and_field(tmp_path, bad, field):
     path = cube(tmp_path, **bad)
     with pytest.raises(validate.ObjectFileError) as e:
-        Simulation({"main": [1]}, engine="bullet", scene=objects.scene_for(path))
+        Simulation({"main": [1]}, engine="bullet", scene=named.scene_for(path))
     assert path in str(e.value) and field in str(e.value) and "'body'" in str(e.value)
 
 
@@ -58,7 +58,7 @@ def test_a_bad_primitive_is_refused():
     # (DART itself replaces a non-finite transform by the identity, with a warning)
     ("dart", (30.0, 0.0, 0.05)), ("dart", (0.0, 0.0, -40.0))])
 def test_a_vanished_object_is_a_divergence_and_the_world_is_reset(engine, where):
-    sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for("soup_can"))
+    sim = Simulation({"main": [1]}, engine=engine, scene=named.scene_for("soup_can"))
     try:
         g = sim.grippers["main"]
         sim.run(0.1)
@@ -76,7 +76,7 @@ def test_a_vanished_object_is_a_divergence_and_the_world_is_reset(engine, where)
 @pytest.mark.parametrize("engine", ["bullet", "dart"])
 def test_a_knocked_over_can_stops_rolling(engine):
     """Rolling resistance (without it a rolling can goes 57-105 m on Bullet)."""
-    sim = Simulation({"main": [1]}, engine=engine, scene=objects.scene_for("soup_can"))
+    sim = Simulation({"main": [1]}, engine=engine, scene=named.scene_for("soup_can"))
     try:
         b = sim.grippers["main"].backend
         # lying on its side (axis along y), rolling along x at 0.3 m/s (a fingertip's speed)
@@ -109,7 +109,7 @@ def test_bullet_gives_rolling_friction_rows_only_to_sequential_impulses():
     def rolling_can(solver, rows):
         b = backends.create("bullet", solver=solver)
         try:
-            b.load(objects.scene_for("soup_can"))
+            b.load(named.scene_for("soup_can"))
             body = b._objects["soup_can"]
             rolling = b.client.getDynamicsInfo(body, -1)[6]
             if rows:

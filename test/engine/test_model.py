@@ -11,8 +11,8 @@ from sake_sim import backends
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
 from sake_sim.model import build_urdf, decompose, geometry, names, sensors
-from sake_sim.mounts import cartesian
-from sake_sim.scenes.objects import scene_for
+from sake_sim.model.mounts import MOUNT_LINK
+from sake_sim.scenes.named import scene_for
 
 
 def test_committed_urdfs_are_up_to_date():
@@ -69,9 +69,9 @@ def test_robot_description_is_the_simulated_model_with_an_inertia_free_root():
     for model in ("mesh", "boxes"):
         sim = ET.parse(build_urdf.sim_urdf(model)).getroot()
         ros = ET.parse(build_urdf.description_urdf(model)).getroot()
-        root = {l.get("name"): l for l in ros.findall("link")}[cartesian.MOUNT_LINK]
+        root = {l.get("name"): l for l in ros.findall("link")}[MOUNT_LINK]
         assert root.find("inertial") is None
-        sim_root = {l.get("name"): l for l in sim.findall("link")}[cartesian.MOUNT_LINK]
+        sim_root = {l.get("name"): l for l in sim.findall("link")}[MOUNT_LINK]
         assert sim_root.find("inertial") is not None
         sim_root.remove(sim_root.find("inertial"))
         for m in ros.iter("mesh"):
@@ -202,7 +202,7 @@ def test_mesh_inertias_come_from_the_meshs_volume_and_sakes_mass(part, link):
 @pytest.mark.parametrize("model", ["mesh", "boxes"])
 def test_loads_and_steps_without_nan_or_limit_violation(engine, model):
     """Menagerie-style: 4 s of noisy driver commands over the soup can."""
-    from sake_sim.gripper.controller import GripperController
+    from sake_sim.orchestration.controller import GripperController
     from sake_sim.gripper.driver import Goal
 
     b = backends.create(engine, model=model)

@@ -12,7 +12,7 @@ from sake_sim import backends
 from sake_sim.learn import ENV_ID
 from sake_sim.learn import policy as pol
 from sake_sim.learn.env import EZGripperGraspEnv
-from sake_sim.scenes.objects import scene_for
+from sake_sim.scenes.named import scene_for
 
 SHORT_HOLD = 1.0  # s: the test episodes' lifted hold (the comparison's is 10 s)
 CENTRE = pol.from_unit([0.5] * len(pol.PARAMETERS))  # approach 27.5 mm, 55 %, lift after 0.8 s

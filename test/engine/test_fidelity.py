@@ -9,7 +9,7 @@ from sake_sim import backends
 from sake_sim.compare import fidelity as F
 from sake_sim.gripper import params as P
 from sake_sim.gripper import tendon
-from sake_sim.gripper.controller import reference_speed
+from sake_sim.orchestration.controller import reference_speed
 
 pytestmark = pytest.mark.slow
 ENGINES = backends.ENGINES
@@ -93,9 +93,9 @@ def test_a_free_close_runs_at_the_servos_speed(engine):
     level on Bullet (its sequential impulses while the fingers touch, backends/bullet.py
     _SELF_CONTACT_GAP). On DART one finger's base pushes the other's back by ~0.06 rad
     as the pressed tips creep (README, fidelity): bounded here at what it reaches."""
-    from sake_sim.gripper.controller import GripperController
+    from sake_sim.orchestration.controller import GripperController
     from sake_sim.gripper.driver import Goal
-    from sake_sim.scenes.objects import scene_for
+    from sake_sim.scenes.named import scene_for
     b = backends.create(engine)
     b.load(scene_for("empty"))
     c = GripperController(b)
