@@ -4,6 +4,7 @@ roslaunch on loopback, unpaced (real_time_factor:=0), real actionlib clients.
 
     python bench/soak.py soak --minutes 16 --engine bullet --interface driver
     python bench/soak.py fuzz --goals 10000 --engine dart --interface noetic
+    python bench/soak.py fuzz --goals 2000 --engine bullet --mount iiwa
 
 soak: goals (hard close, open, position, release), lifts up and down onto the object,
 calibrations, cancels, in a loop for N minutes. fuzz: N goals from NaN, infinities,
@@ -11,7 +12,9 @@ huge, negative and random positions and efforts, raw goals with empty ids and
 wall-clock stamps, preemption bursts, cancels of unknown ids and cancels stamped on
 the wall clock or in the future, overlapping
 calibrations, reset_world with a goal in flight, pause_physics with a goal in flight
-(cancelled, or the world reset, while paused, or not); every few goals an open that must
+(cancelled, or the world reset, while paused, or not); on the arm (--mount iiwa) also
+trajectories of the arm, some pressing the palm into the object, each followed by a move
+back to the arm's start that must succeed; every few goals an open that must
 open (the soak also resets the world every 7 cycles). Both print the node's
 resident memory growth (VmRSS after a warm-up and at the end), the joint_states
 rate (per wall and per sim second), goal outcomes, hung goals (no result within
@@ -55,6 +58,7 @@ def main():
     ap.add_argument("--engine", default="bullet")
     ap.add_argument("--interface", default="driver", choices=["driver", "noetic"])
     ap.add_argument("--object", default="soup_can")
+    ap.add_argument("--mount", default="lift", choices=["lift", "gantry", "iiwa"])
     ap.add_argument("--minutes", type=float, default=2.0)
     ap.add_argument("--goals", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=1)
@@ -65,7 +69,8 @@ def main():
     os.environ.update(env)
     sim = subprocess.Popen(["roslaunch", "-p", str(port), "sake_sim", "sim.launch",
                             "engine:=" + a.engine, "interface:=" + a.interface,
-                            "object:=" + a.object, "real_time_factor:=0",
+                            "object:=" + a.object, "mount:=" + a.mount,
+                            "real_time_factor:=0",
                             "calibrate_on_start:=false", "calibration_duration:=1.0",
                             "robot_state_publisher:=false"],
                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -145,6 +150,7 @@ def run(a):
     rospy.Subscriber("/rosout", Log, on_log, queue_size=1000)
     rng = random.Random(a.seed)
     outcomes, hung, reopen = collections.Counter(), 0, collections.Counter()
+    arm = Arm(a, rospy) if a.mount == "iiwa" else None
 
     def to_msg(position, effort):
         if noetic:  # percent-like draw -> interface B's radians and 0..1
@@ -221,7 +227,10 @@ def run(a):
             continue
         r = rng.random()
         pick = (lambda: rng.choice(ODD)) if rng.random() < 0.5 else (lambda: rng.uniform(0, 100))
-        if r < 0.68:
+        if arm is not None and rng.random() < 0.1:  # the arm: a move, then back home
+            hung += arm.fuzz(rng)
+            goals += 2
+        elif r < 0.68:
             send(pick(), pick(), wait=rng.random() < 0.8)
             goals += 1
         elif r < 0.76:  # a burst of preempting goals
@@ -296,9 +305,57 @@ def run(a):
           % (rss0 / 1024.0, rss1 / 1024.0, 100.0 * (rss1 - rss0) / rss0))
     print("  the node's log: %d divergences, %d tracebacks" % (logs["divergences"],
                                                              logs["tracebacks"]))
+    if arm is not None:
+        print("  arm: moves %s, back home %s" % (dict(arm.moves), dict(arm.home_outcomes)))
     rospy.signal_shutdown("done")
     return 0 if (hung == 0 and js["nan"] == 0 and not reopen["did not open"]
-                 and not logs["tracebacks"]) else 1
+                 and not logs["tracebacks"] and (arm is None or arm.all_home())) else 1
+
+
+class Arm:
+    """The arm's trajectory action under the fuzz (mount iiwa): a one-point move from
+    where the arm stands, every joint offset alike (+0.1 rad presses the palm into the
+    can standing under it: an overload stop) or at random, then a move back to the
+    arm's start, which must succeed whatever the first did."""
+
+    def __init__(self, a, rospy):
+        import actionlib
+        from control_msgs.msg import FollowJointTrajectoryAction
+        from sake_sim.ros import arm as arm_ros
+        self.rospy = rospy
+        self.client = actionlib.SimpleActionClient(arm_ros.ACTION, FollowJointTrajectoryAction)
+        assert self.client.wait_for_server(rospy.Duration(60)), "no arm action server"
+        from control_msgs.msg import JointTrajectoryControllerState
+        state = rospy.wait_for_message(arm_ros.STATE_TOPIC, JointTrajectoryControllerState,
+                                       timeout=30)
+        self.joints, self.home = list(state.joint_names), list(state.actual.positions)
+        self.moves, self.home_outcomes = collections.Counter(), collections.Counter()
+
+    def _go(self, positions, seconds):
+        from control_msgs.msg import FollowJointTrajectoryGoal
+        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+        goal = FollowJointTrajectoryGoal(trajectory=JointTrajectory(
+            joint_names=self.joints, points=[JointTrajectoryPoint(
+                positions=positions, time_from_start=self.rospy.Duration(seconds))]))
+        self.client.send_goal(goal)
+        if not self.client.wait_for_result(self.rospy.Duration(HUNG)):
+            return None
+        return STATE.get(self.client.get_state())
+
+    def fuzz(self, rng):
+        """Returns the number of hung goals (0-2)."""
+        if rng.random() < 0.5:
+            offsets = [rng.choice([0.1, 0.05, 0.2])] * len(self.joints)
+        else:
+            offsets = [rng.uniform(-0.2, 0.2) for _ in self.joints]
+        moved = self._go([q + d for q, d in zip(self.home, offsets)], rng.choice([0.5, 1.0]))
+        back = self._go(self.home, 2.0)
+        self.moves[moved or "hung"] += 1
+        self.home_outcomes[back or "hung"] += 1
+        return (moved is None) + (back is None)
+
+    def all_home(self):
+        return set(self.home_outcomes) <= {"SUCCEEDED"}
 
 
 if __name__ == "__main__":

@@ -92,3 +92,19 @@ def test_the_rule_sees_upward_imports(tmp_path, source, expected):
     path = tmp_path / "servo.py"
     path.write_text(source)
     assert [pkg for _, pkg in _imported_packages(path, ("gripper", "servo"))] == [expected]
+
+
+#: The longest function the engines and the ROS shell may hold, lines (a screenful).
+LONGEST_FUNCTION = 60
+
+
+@pytest.mark.parametrize("folder", ["backends", "ros"])
+def test_the_engines_and_the_node_are_made_of_short_functions(folder):
+    long = []
+    for path in sorted((PACKAGE / folder).glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                lines = node.end_lineno - node.lineno + 1
+                if lines > LONGEST_FUNCTION:
+                    long.append("%s:%d %s (%d lines)" % (path.name, node.lineno, node.name, lines))
+    assert long == []

@@ -7,7 +7,7 @@ order (base 1, tip 1, base 2, tip 2), SI units.
 The mount (what carries the palm: sake_sim.mounts) is whatever movable joints
 the loaded model has besides the fingers (``mount_joints``, in the URDF's
 order); a backend only reads them and drives their velocity motors, the mount
-in the core owns their trajectories and servo. An arm's joints (mounts.ARMS)
+in the core owns their trajectories and servo. An arm's joints (model.mounts.ARMS)
 are moved as prescribed, exactly at their commanded velocities
 (backends.prescribed), the gripper a body of its own held on the flange.
 
@@ -68,6 +68,12 @@ class Backend(abc.ABC):
 
     #: Engine name as given on the command line.
     name = None
+    #: Whether load adds the floor and table before the gripper. Both engines' solvers
+    #: take bodies' contacts in the order the bodies were added, so the order moves the
+    #: last digits of a grasp (swapped, DART's held grip read 37.8 N instead of 37.0 and
+    #: Bullet's mesh fingers tilted a tennis ball 0.17 degrees instead of 0.20); each
+    #: engine keeps the order its figures are measured in.
+    surfaces_first = True
 
     def __init__(self, timestep=P.PHYSICS_TIMESTEP, model=geometry.DEFAULT_MODEL,
                  mount=DEFAULT_MOUNT):
@@ -76,7 +82,7 @@ class Backend(abc.ABC):
         self.timestep = timestep
         #: The gripper model (geometry.MODELS): its shape, collision and sensor faces.
         self.model = geometry.check_model(model)
-        #: What carries the gripper (sake_sim.mounts.MOUNTS).
+        #: What carries the gripper (sake_sim.model.mounts.MOUNTS).
         self.mount = check_mount(mount)
         self.urdf_path = build_urdf.sim_urdf(model, mount)
         #: The mount's joints, as the model declares them (its movable joints that are
@@ -92,6 +98,9 @@ class Backend(abc.ABC):
         #: dartpy's World.step) since the backend was made: with the sim time, the most
         #: any stack on this engine could reach here (bench_engines' "ceiling").
         self.engine_seconds = 0.0
+        self.scene = None
+        self._objects = {}  # object name -> the engine's handle
+        self._steps = 0  # physics steps since reset: the clock
 
     # --- life cycle ---------------------------------------------------------
     def place_mount(self, scene):
@@ -101,43 +110,106 @@ class Backend(abc.ABC):
         self.root_position = tuple(root)
         return root
 
-    @abc.abstractmethod
     def load(self, scene):
-        """Builds the world: floor, the gripper over ``scene``, the scene's objects."""
+        """Builds the world in the same named steps on every engine, then resets it: a
+        new world, the surfaces (the floor, the scene's table) and the gripper on its
+        mount at the scene's placement (in the engine's order: surfaces_first), the
+        scene's objects, and what needs all of them (_finish_load)."""
+        self.scene = scene
+        self._objects = {}
+        self._new_world()
+        if self.surfaces_first:
+            self._add_surfaces(scene.table)
+        self._add_gripper(self.place_mount(scene))
+        if not self.surfaces_first:
+            self._add_surfaces(scene.table)
+        for spec in scene.objects:
+            self._objects[spec.name] = self._add_object(spec)
+        self._finish_load()
+        self.reset(0)
 
     @abc.abstractmethod
+    def _new_world(self):
+        """An empty world: the engine's time step, gravity and solver settings."""
+
+    @abc.abstractmethod
+    def _add_gripper(self, root):
+        """The gripper's model (and an arm's links) with its root at ``root`` (x, y, z)."""
+
+    @abc.abstractmethod
+    def _add_surfaces(self, table):
+        """The floor and, if the scene has one (scenes.objects.Table), the table: static."""
+
+    @abc.abstractmethod
+    def _add_object(self, spec):
+        """One of the scene's objects (scenes.objects.ObjectSpec); returns its handle."""
+
+    def _finish_load(self):
+        """What needs the whole world built (collision filters over every body)."""
+
     def reset(self, seed=0):
-        """Back to the scene's initial state, objects placed with ``seed``'s offsets."""
+        """Back to the scene's initial state, objects placed with ``seed``'s offsets,
+        every command zero and the clock at zero."""
+        self._home_bodies()
+        for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
+            self.set_object_pose(name, xyz, quat)
+        self._steps = 0
+        self._torques = [0.0] * 4
+        self._clear_engine_state()
+        self._command_motors((0.0,) * 4, (0.0,) * 4)
+        self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
+        self._read_state()
+
+    @abc.abstractmethod
+    def _home_bodies(self):
+        """The gripper's joints at zero and at rest, the mount at mount_home."""
+
+    def _clear_engine_state(self):
+        """What an engine keeps between steps that a reset must forget."""
 
     def restart(self):
         """Back to the scene's initial state (seed 0) with the clock running on: a
-        recovery from a divergence must not send ROS time backwards. Both engines count
-        time in ``_steps``."""
+        recovery from a divergence must not send ROS time backwards."""
         steps = self._steps
         self.reset(0)
         self._steps = steps
 
     @abc.abstractmethod
     def step(self, n=1):
-        """Advances ``n`` time steps holding every command; raises PhysicsError on divergence."""
+        """Advances ``n`` time steps holding every command; raises PhysicsError on
+        divergence. Each engine ends it with _after_step."""
+
+    def _after_step(self, n):
+        """What every engine does after its ``n`` steps: counts them, reads the state
+        once (_read_state) and checks it, the objects first (a thrown object is the
+        cause when the fingers blow up too)."""
+        self._steps += n
+        self._read_state()
+        if self._objects:
+            self.check_objects()
+        self.check_finite(self._q, self._qd)
+
+    @abc.abstractmethod
+    def _read_state(self):
+        """Reads the fingers' and the mount's state once: _q, _qd, _mount_q, _mount_qd."""
 
     @abc.abstractmethod
     def close(self):
         """Releases the engine."""
 
     @property
-    @abc.abstractmethod
     def time(self):
         """Simulated time since reset, s."""
+        return self._steps * self.timestep
 
     # --- gripper ------------------------------------------------------------
-    @abc.abstractmethod
     def joint_positions(self):
-        """Finger joint angles, rad (4-tuple)."""
+        """Finger joint angles, rad (4-tuple), as read after the last step."""
+        return self._q
 
-    @abc.abstractmethod
     def joint_velocities(self):
         """Finger joint velocities, rad/s (4-tuple)."""
+        return self._qd
 
     @abc.abstractmethod
     def joint_efforts(self):
@@ -173,24 +245,24 @@ class Backend(abc.ABC):
         """Contacts between gripper links and the floor (list of Contact, object "floor")."""
 
     # --- mount --------------------------------------------------------------
-    @abc.abstractmethod
     def mount_positions(self):
         """Mount joint positions, m or rad (a tuple in mount_joints order)."""
+        return self._mount_q
 
-    @abc.abstractmethod
     def mount_velocities(self):
         """Mount joint velocities, m/s or rad/s (mount_joints order)."""
+        return self._mount_qd
 
     @abc.abstractmethod
     def set_mount_velocities(self, velocities, max_forces):
         """Each mount joint's motor drives it at ``velocities`` with at most ``max_forces``
         (N or N m); held until changed. ``reset`` holds every joint still at the model's
         effort limit. An engine may drive a prismatic mount as prescribed motion (DART);
-        an arm's joints (mounts.ARMS) are prescribed on both, ``max_forces`` unused
+        an arm's joints (model.mounts.ARMS) are prescribed on both, ``max_forces`` unused
         there (the arm's mount keeps its torques: mounts.iiwa)."""
 
     def flange_load(self):
-        """The gripper's load on an arm's flange (mounts.ARMS) over the last step:
+        """The gripper's load on an arm's flange (model.mounts.ARMS) over the last step:
         (force (N), torque (N m) about the palm's origin), world frame; None on a
         mount that is not an arm. The arm's mount checks its joints' torques with it."""
         return None

@@ -34,7 +34,7 @@ Bullet knowledge kept here:
   given back (as finger joint torques, and as forces on the links the mount
   carries): without that the lift's 0.2 m/s swung open fingers by 0.35 rad (1 rad
   at SAKE's 0.05 N m s/rad).
-* Under an arm (mounts.ARMS) the arm is not part of the gripper's multibody:
+* Under an arm (model.mounts.ARMS) the arm is not part of the gripper's multibody:
   Featherstone's per-link work in every row of the MLCP made the arm-and-gripper
   body step at 2-3x the lift's, with nothing touching the arm. Its links are
   static bodies moved each period to where its prescribed joints put them
@@ -153,11 +153,10 @@ class BulletBackend(Backend):
         self._p = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self._solver_iterations = solver_iterations
         self._gripper = None
-        self._arm = None  # the prescribed arm under an arm mount (mounts.ARMS)
-        self._objects = {}
+        self._arm = None  # the prescribed arm under an arm mount (model.mounts.ARMS)
 
     # --- life cycle ---------------------------------------------------------
-    def load(self, scene):
+    def _new_world(self):
         p = self._p
         p.resetSimulation()
         p.setTimeStep(self.timestep)
@@ -170,27 +169,44 @@ class BulletBackend(Backend):
                 p.setPhysicsEngineParameter(numSolverIterations=int(self._solver_iterations))
         p.setPhysicsEngineParameter(enableConeFriction=_CONE_FRICTION)
         p.setAdditionalSearchPath(pybullet_data.getDataPath())
-        self.scene = scene
+        self._inertial = {}  # object body -> its base's inertial frame in its link frame
+
+    def _add_surfaces(self, table):
+        p = self._p
         floor = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE))
         p.changeDynamics(floor, -1, lateralFriction=P.FLOOR_FRICTION)
         self._floor = floor
         self._surfaces = [floor]  # what the gripper's floor contacts are with
-        if scene.table is not None:  # a static box, as the floor
-            t = scene.table
-            table = p.createMultiBody(0, p.createCollisionShape(
-                p.GEOM_BOX, halfExtents=[0.5 * v for v in t.size]), p.createVisualShape(
-                p.GEOM_BOX, halfExtents=[0.5 * v for v in t.size], rgbaColor=t.rgba),
-                basePosition=t.centre)
-            p.changeDynamics(table, -1, lateralFriction=P.FLOOR_FRICTION)
-            self._surfaces.append(table)
+        if table is not None:  # a static box, as the floor
+            half = [0.5 * v for v in table.size]
+            body = p.createMultiBody(
+                0, p.createCollisionShape(p.GEOM_BOX, halfExtents=half),
+                p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=table.rgba),
+                basePosition=table.centre)
+            p.changeDynamics(body, -1, lateralFriction=P.FLOOR_FRICTION)
+            self._surfaces.append(body)
+
+    def _add_gripper(self, root):
+        p = self._p
         flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
-        root = self.place_mount(scene)
         if self.mount in ARMS:
             self._arm = PrescribedArm(self.urdf_path, names.PALM_LINK, root)
             g = p.loadURDF(build_urdf.flange_gripper_urdf_path(self.model), flags=flags)
         else:
             g = p.loadURDF(self.urdf_path, basePosition=root, useFixedBase=True, flags=flags)
         self._gripper = g
+        self._index_joints(g)
+        if self._arm is not None:
+            self._load_arm()
+        self._rates = [P.BASE_SPRING_RATE if s == "base" else P.TIP_SPRING_RATE
+                       for _ in names.FINGERS for s in names.SEGMENTS]
+        self._filter_collisions(g)
+        self._set_damping(g)
+        self._rays = self._sensor_rays(g)
+
+    def _index_joints(self, g):
+        """The engine's indices of the finger joints, the mount's and every link."""
+        p = self._p
         index = {p.getJointInfo(g, j)[1].decode(): j for j in range(p.getNumJoints(g))}
         links = {p.getJointInfo(g, j)[12].decode(): j for j in range(p.getNumJoints(g))}
         links[p.getBodyInfo(g)[0].decode()] = -1  # the root (base) link
@@ -203,54 +219,57 @@ class BulletBackend(Backend):
         self._mount = [index[j] for j in self.mount_joints if j in index]  # the body's own
         self._mount_limits = [p.getJointInfo(g, j)[10] for j in self._mount]  # effort, URDF
         self._state_joints = self._joints + self._mount  # one getJointStates call
-        if self._arm is not None:
-            self._load_arm()
-        self._rates = [P.BASE_SPRING_RATE if s == "base" else P.TIP_SPRING_RATE
-                       for _ in names.FINGERS for s in names.SEGMENTS]
+
+    def _filter_collisions(self, g):
+        """The gripper's links touch everything; the mount's links (an arm's) the objects
+        and the floor only: the mask keeps them from the gripper's rays, the pairs from
+        self-collision (which ignores masks; an arm's hulls overlapping each other
+        tripled the step)."""
+        p = self._p
         gripper = set(names.GRIPPER_LINKS + names.SENSORS)
         every = range(-1, p.getNumJoints(g))
         for j in every:
             if self._link_names[j] in gripper:
                 p.setCollisionFilterGroupMask(g, j, _GRIPPER_GROUP, _ALL)
-            else:  # the mount's links (an arm's) touch the objects and floor only: the
-                # mask keeps them from the gripper's rays, the pairs from self-collision
-                # (which ignores masks; an arm's hulls overlapping each other tripled the step)
+            else:
                 p.setCollisionFilterGroupMask(g, j, _MOUNT_GROUP, _OBJECTS_GROUP)
                 if p.getCollisionShapeData(g, j):
                     for k in every:
                         if k != j:
                             p.setCollisionFilterPair(g, g, j, k, 0)
             p.changeDynamics(g, j, lateralFriction=P.FINGER_FRICTION, jointDamping=0.0)
-        # The fingers' damping (params.JOINT_DAMPING) as pybullet's link damping: a force
-        # -k m v (1 + |v|) on every link's centre of mass, every substep (joint damping is
-        # added once per call: see the module's docstring). Its v is the world's: the
-        # share of the palm's motion is given back each period (_palm_drag).
+
+    def _set_damping(self, g):
+        """The fingers' damping (params.JOINT_DAMPING) as pybullet's link damping: a force
+        -k m v (1 + |v|) on every link's centre of mass, every substep (joint damping is
+        added once per call: see the module's docstring). Its v is the world's: the
+        share of the palm's motion is given back each period (_palm_drag)."""
+        p = self._p
         self._damping_rate = geometry.finger_damping(geometry.shape_of(self.model))[0]
         p.changeDynamics(g, -1, linearDamping=self._damping_rate, angularDamping=0.0)
         self._finger_masses = [p.getDynamicsInfo(g, j)[0] for j in self._joints]
-        self._palm_index = links[names.PALM_LINK]
+        self._palm_index = self._links[names.PALM_LINK]
         self._carried = [j for j in range(p.getNumJoints(g))  # the palm and carriages
                          if j not in self._joints and p.getDynamicsInfo(g, j)[0] > 0.0]
         self._carried_masses = [p.getDynamicsInfo(g, j)[0] for j in self._carried]
         # where the palm's own state comes in _palm_drag's one read (a Cartesian mount's)
         self._palm_state = (len(self._joints) + self._carried.index(self._palm_index)
                             if self._palm_index in self._carried else None)
-        # One batch of rays per sensor, from its finger link (model.sensors.link_rays).
-        # rayTestBatch takes a link's rays in its inertial (centre of mass) frame, not
-        # the URDF link frame: move them there.
-        self._rays = []
+
+    def _sensor_rays(self, g):
+        """One batch of rays per sensor, from its finger link (model.sensors.link_rays).
+        rayTestBatch takes a link's rays in its inertial (centre of mass) frame, not
+        the URDF link frame: they are moved there."""
+        p = self._p
+        batches = []
         for link, rays in sensors.link_rays(self.model):
-            i = links[link]
+            i = self._links[link]
             _, _, _, com, com_q = p.getDynamicsInfo(g, i)[:5]
             inv_pos, inv_q = p.invertTransform(com, com_q)
             local = [[p.multiplyTransforms(inv_pos, inv_q, point, (0, 0, 0, 1))[0]
                       for point in ends] for ends in zip(*rays)]
-            self._rays.append((local[0], local[1], i))
-        self._objects = {}
-        self._inertial = {}  # object body -> its base's inertial frame in its link frame
-        for spec in scene.objects:
-            self._objects[spec.name] = self._make_object(spec)
-        self.reset(0)
+            batches.append((local[0], local[1], i))
+        return batches
 
     def _load_arm(self):
         """The arm's links as static bodies (moved by _place_arm) and the fixed
@@ -306,7 +325,7 @@ class BulletBackend(Backend):
                                               *p.multiplyTransforms(*palm, *self._palm_com))
             p.resetBaseVelocity(self._gripper, (0, 0, 0), (0, 0, 0))
 
-    def _make_object(self, spec):
+    def _add_object(self, spec):
         p = self._p
         if spec.shape == "urdf":
             # Implicit cylinders: by default pybullet turns a URDF cylinder into a convex
@@ -355,7 +374,7 @@ class BulletBackend(Backend):
             p.changeDynamics(body, -1, angularDamping=1.0 - math.exp(-c / inertia))
         return body
 
-    def reset(self, seed=0):
+    def _home_bodies(self):
         p = self._p
         for q_index in self._joints:
             p.resetJointState(self._gripper, q_index, 0.0, 0.0)
@@ -364,23 +383,14 @@ class BulletBackend(Backend):
         if self._arm is not None:
             self._arm.reset(self.mount_home)
             self._place_arm(palm_too=True)
-        for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
-            self.set_object_pose(name, xyz, quat)
-        self._torques = [0.0] * 4
+
+    def _clear_engine_state(self):
         self._substeps = None  # step() sets the engine's substeps on its first call
-        self._command_motors((0.0,) * 4, (0.0,) * 4)
-        self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
-        self._steps = 0
-        self._read_state()
 
     def close(self):
         if self._p is not None:
             self._p.disconnect()
             self._p = None
-
-    @property
-    def time(self):
-        return self._steps * self.timestep
 
     def step(self, n=1):
         # The hot path calls pybullet's functions directly: BulletClient's __getattr__
@@ -429,11 +439,7 @@ class BulletBackend(Backend):
             t = time.perf_counter()
             pybullet.stepSimulation(physicsClientId=cid)
             self.engine_seconds += time.perf_counter() - t
-        self._steps += n
-        self._read_state()
-        if self._objects:  # first: a thrown object is the cause when fingers blow up too
-            self.check_objects()
-        self.check_finite(self._q, self._qd)
+        self._after_step(n)
 
     def _use_sequential_impulses(self, on):
         """The exact MLCP solver (``on`` False) or, while the fingers touch each other,
@@ -539,12 +545,6 @@ class BulletBackend(Backend):
             self._mount_qd = tuple(m[1] for m in s[4:])
 
     # --- gripper ------------------------------------------------------------
-    def joint_positions(self):
-        return self._q
-
-    def joint_velocities(self):
-        return self._qd
-
     def joint_efforts(self):
         return self._efforts
 
@@ -596,12 +596,6 @@ class BulletBackend(Backend):
                 for c in self._p.getContactPoints(self._gripper, surface)]
 
     # --- mount --------------------------------------------------------------
-    def mount_positions(self):
-        return self._mount_q
-
-    def mount_velocities(self):
-        return self._mount_qd
-
     def set_mount_velocities(self, velocities, max_forces):
         self._mount_command = (tuple(velocities), tuple(max_forces))  # sent by step()
 

@@ -162,6 +162,7 @@ def _quat(R):
 
 class DartBackend(Backend):
     name = "dart"
+    surfaces_first = False  # (Backend.surfaces_first: the gripper's skeleton first)
 
     def __init__(self, timestep=P.PHYSICS_TIMESTEP, collision_detector=None,
                  model=DEFAULT_MODEL, mount=DEFAULT_MOUNT):
@@ -178,19 +179,27 @@ class DartBackend(Backend):
         self._boxes_as_meshes = (collision_detector == "ode"
                                  and geometry.shape_of(self.model) == "mesh")
         self._world = None
-        self._arm = None  # the prescribed arm under an arm mount (mounts.ARMS)
+        self._arm = None  # the prescribed arm under an arm mount (model.mounts.ARMS)
 
     # --- life cycle ---------------------------------------------------------
-    def load(self, scene):
-        self.scene = scene
+    def _new_world(self):
         w = dart.simulation.World()
         w.setTimeStep(self.timestep)
         w.setGravity(np.array([0.0, 0.0, P.GRAVITY]))
         detector = _detector(self.collision_detector)
         w.getConstraintSolver().setCollisionDetector(detector)
         self._world = w
+        # getCollisionOption() is a copy, but its filter is the solver's own (shared).
+        self._filter = w.getConstraintSolver().getCollisionOption().collisionFilter
+        # Rays always go through Bullet's detector (the only one of DART's four that
+        # casts rays), whichever detector the contacts use.
+        self._ray_detector = (detector if self.collision_detector == "bullet"
+                              else dart.collision.BulletCollisionDetector())
+        self._sensed = self._ray_detector.createCollisionGroup()
+        self._ray_targets = {}  # object name -> the shape nodes the rays see, if not its own
+        self._ray_meshes = []  # (body node, triangles in its frame, centre, radius)
 
-        root = self.place_mount(scene)
+    def _add_gripper(self, root):
         if self.mount in ARMS:
             # The gripper on its own free joint, its palm's motion prescribed (VELOCITY,
             # commanded by _advance_arm); the arm immobile, moved each period.
@@ -204,8 +213,34 @@ class DartBackend(Backend):
         g.disableAdjacentBodyCheck()
         self._gripper = g
         self._gripper_links = frozenset(names.GRIPPER_LINKS)
+        self._index_dofs(g)
+        self._set_up_finger_joints()
+        self._set_up_mount_joints(g)
+        mount_links = self._mount_links(g, root)
+        self._finger_boxes = self._add_finger_boxes(g)
+        self._weld_root(g, mount_links)
+        for bn_name in names.GRIPPER_LINKS + tuple(b.getName() for b in self._finger_boxes):
+            bn = g.getBodyNode(bn_name)
+            for i in range(bn.getNumShapeNodes()):
+                sn = bn.getShapeNode(i)
+                if sn.hasDynamicsAspect():
+                    sn.getDynamicsAspect().setFrictionCoeff(P.FINGER_FRICTION)
+        self._world.addSkeleton(g)
+        # Per sensor, its finger link's body node and a 2n x 4 matrix of homogeneous ray
+        # starts then ends in that link's frame: one product with the node's transform
+        # puts all its rays in the world, as C-contiguous rows (handed to DART as is).
+        segments = sensors.link_rays(self.model)
+        self._rays_per_sensor = len(segments[0][1])
+        self._sensor_rays = [
+            (g.getBodyNode(link),
+             np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
+            for link, rays in segments]
+
+    def _index_dofs(self, g):
+        """Where the finger joints, the mount's and (on an arm) the free root are among
+        the gripper skeleton's DOFs, and the one command vector over them."""
         self._finger_joints = [g.getJoint(j) for j in names.FINGER_JOINTS]
-        dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
+        self._dof_names = dof_names = [g.getDof(i).getName() for i in range(g.getNumDofs())]
         self._dof_index = [dof_names.index(j) for j in names.FINGER_JOINTS]
         # (an arm's joints are not the gripper skeleton's: the arm is one of its own)
         self._mount_dofs = [dof_names.index(j) for j in self.mount_joints if j in dof_names]
@@ -215,6 +250,8 @@ class DartBackend(Backend):
         # then the fingers'.
         self._command_dofs = self._mount_dofs + self._root_dofs + self._dof_index
         self._commands = np.zeros(len(self._command_dofs))
+
+    def _set_up_finger_joints(self):
         for j, segment in zip(self._finger_joints, names.SEGMENTS * 2):
             rate = P.BASE_SPRING_RATE if segment == "base" else P.TIP_SPRING_RATE
             j.setActuatorType(dart.dynamics.ActuatorType.SERVO)
@@ -243,21 +280,26 @@ class DartBackend(Backend):
             self._torque_axes.append(
                 (j.getChildBodyNode(), j.getTransformFromChildBodyNode().rotation() @ axis,
                  j.getParentBodyNode(), j.getTransformFromParentBodyNode().rotation() @ axis))
-        # The gripper's own mount joints (a Cartesian mount's prismatic axes) are
-        # velocity-driven (prescribed, not force-limited servos): with the SERVO
-        # actuator, DART's LCP let the palm sink at full lift speed whenever the fingers
-        # pressed on their joint limits (seen in a hard close). An arm's joints are not
-        # in the gripper's skeleton (backends.prescribed).
+
+    def _set_up_mount_joints(self, g):
+        """The gripper's own mount joints (a Cartesian mount's prismatic axes) are
+        velocity-driven (prescribed, not force-limited servos): with the SERVO actuator,
+        DART's LCP let the palm sink at full lift speed whenever the fingers pressed on
+        their joint limits (seen in a hard close). An arm's joints are not in the
+        gripper's skeleton (backends.prescribed)."""
         self._mount_limits = []
         for name in self.mount_joints:
-            if name not in dof_names:
+            if name not in self._dof_names:
                 continue
             j = g.getJoint(name)
             j.setActuatorType(dart.dynamics.ActuatorType.VELOCITY)
             j.setLimitEnforcement(True)
             j.setDampingCoefficient(0, 0.0)
             self._mount_limits.append(j.getForceUpperLimit(0))  # the URDF's effort
-        # The mount's links (an arm's) collide with the objects and the floor only.
+
+    def _mount_links(self, g, root):
+        """The mount's links (an arm's, in a skeleton of its own, immobile), colliding as
+        boxes (_box_collision) with the objects and the floor only."""
         gripper = set(names.GRIPPER_LINKS + names.SENSORS)
         mount_links = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())
                        if g.getBodyNode(i).getName() not in gripper]
@@ -265,91 +307,74 @@ class DartBackend(Backend):
             arm = parse_urdf(build_urdf.arm_urdf_path())
             arm.getRootJoint().setTransformFromParentBodyNode(_iso(root))
             arm.setMobile(False)
-            w.addSkeleton(arm)
+            self._world.addSkeleton(arm)
             self._arm_skeleton = arm
             mount_links = [arm.getBodyNode(i) for i in range(arm.getNumBodyNodes())]
         for bn in mount_links:
             self._box_collision(bn)
-        # getCollisionOption() is a copy, but its filter is the solver's own (shared).
-        solver_filter = w.getConstraintSolver().getCollisionOption().collisionFilter
-        self._finger_boxes = []
-        if geometry.shape_of(self.model) == "mesh" and self.collision_detector != "bullet":
-            # The two fingers' pieces do not touch each other on meshes (but through
-            # Bullet's slow detector): ODE's (and FCL's) trimesh pairs let the tips sink
-            # 28 mm into each other in a free close, and the fingers then stayed locked
-            # (a 100 % open goal left them at 63 %) or the solve diverged (1418 contacts
-            # over 44 piece pairs) closing from half open. Objects between them still
-            # touch both. The fingers meet each other as the box model's links do: a
-            # box per finger link (its mesh's extent) on a welded body that touches only
-            # the other finger's boxes (ODE's box-box collider is sound). Without them a
-            # free close closed the fingers through each other (closure 0.99).
-            for a, b in _CROSS_FINGER_PAIRS:
-                solver_filter.addBodyNodePairToBlackList(g.getBodyNode(a), g.getBodyNode(b))
-            self._finger_boxes = [self._finger_box(g.getBodyNode(names.link_of(f, s)), s)
-                                  for f in names.FINGERS for s in names.SEGMENTS]
-        self._welded_root = None
-        if any(bn.getNumShapeNodes() for bn in mount_links):
-            # its contacts with the floor do nothing
-            self._welded_root = (self._arm_skeleton if self._arm is not None
-                                 else g).getRootBodyNode()
-            others = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())]
-            if self._arm is not None:
-                others += mount_links
-            for a in mount_links:
-                for b in others:
-                    if a is not b:
-                        solver_filter.addBodyNodePairToBlackList(a, b)
-        for bn_name in names.GRIPPER_LINKS + tuple(b.getName() for b in self._finger_boxes):
-            bn = g.getBodyNode(bn_name)
-            for i in range(bn.getNumShapeNodes()):
-                sn = bn.getShapeNode(i)
-                if sn.hasDynamicsAspect():
-                    sn.getDynamicsAspect().setFrictionCoeff(P.FINGER_FRICTION)
-        w.addSkeleton(g)
+        return mount_links
 
-        # Per sensor, its finger link's body node and a 2n x 4 matrix of homogeneous ray
-        # starts then ends in that link's frame: one product with the node's transform
-        # puts all its rays in the world, as C-contiguous rows (handed to DART as is).
-        segments = sensors.link_rays(self.model)
-        self._rays_per_sensor = len(segments[0][1])
-        self._sensor_rays = [
-            (g.getBodyNode(link),
-             np.array([a + (1.0,) for a, _ in rays] + [b + (1.0,) for _, b in rays]))
-            for link, rays in segments]
-        self._objects = {}
+    def _add_finger_boxes(self, g):
+        """The two fingers' pieces do not touch each other on meshes (but through
+        Bullet's slow detector): ODE's (and FCL's) trimesh pairs let the tips sink 28 mm
+        into each other in a free close, and the fingers then stayed locked (a 100 % open
+        goal left them at 63 %) or the solve diverged (1418 contacts over 44 piece pairs)
+        closing from half open. Objects between them still touch both. The fingers meet
+        each other as the box model's links do: a box per finger link (its mesh's
+        extent) on a welded body that touches only the other finger's boxes (ODE's
+        box-box collider is sound). Without them a free close closed the fingers through
+        each other (closure 0.99)."""
+        if geometry.shape_of(self.model) != "mesh" or self.collision_detector == "bullet":
+            return []
+        for a, b in _CROSS_FINGER_PAIRS:
+            self._filter.addBodyNodePairToBlackList(g.getBodyNode(a), g.getBodyNode(b))
+        return [self._finger_box(g.getBodyNode(names.link_of(f, s)), s)
+                for f in names.FINGERS for s in names.SEGMENTS]
+
+    def _weld_root(self, g, mount_links):
+        """A mount with collision shapes: its links' contacts with the gripper do nothing
+        (nor, _finish_load, its welded root's with the floor)."""
+        self._welded_root = None
+        if not any(bn.getNumShapeNodes() for bn in mount_links):
+            return
+        self._welded_root = (self._arm_skeleton if self._arm is not None
+                             else g).getRootBodyNode()
+        others = [g.getBodyNode(i) for i in range(g.getNumBodyNodes())]
+        if self._arm is not None:
+            others += mount_links
+        for a in mount_links:
+            for b in others:
+                if a is not b:
+                    self._filter.addBodyNodePairToBlackList(a, b)
+
+    def _add_surfaces(self, table):
         floor = self._static_box("floor", (10.0, 10.0, 0.1), (0.0, 0.0, -0.05), P.FLOOR_FRICTION)
-        # Rays always go through Bullet's detector (the only one of DART's four that
-        # casts rays), whichever detector the contacts use.
-        self._ray_detector = (detector if self.collision_detector == "bullet"
-                              else dart.collision.BulletCollisionDetector())
-        self._sensed = self._ray_detector.createCollisionGroup()
         self._sensed.addShapeFramesOf(floor.getBodyNode(0))
-        surfaces = [floor]
-        if scene.table is not None:  # a static box, as the floor (contacts count as its)
-            table = self._static_box("table", scene.table.size, scene.table.centre,
-                                     P.FLOOR_FRICTION)
-            self._sensed.addShapeFramesOf(table.getBodyNode(0))
-            surfaces.append(table)
+        self._surfaces = [floor]
+        if table is not None:  # a static box, as the floor (contacts count as its)
+            body = self._static_box("table", table.size, table.centre, P.FLOOR_FRICTION)
+            self._sensed.addShapeFramesOf(body.getBodyNode(0))
+            self._surfaces.append(body)
+
+    def _add_object(self, spec):
+        sk = self._make_object(spec)
+        if spec.name in self._ray_targets:
+            for sn in self._ray_targets[spec.name]:
+                self._sensed.addShapeFrame(sn)
+        else:
+            self._sensed.addShapeFramesOf(sk.getBodyNode(0))
+        return sk
+
+    def _finish_load(self):
         if self._welded_root is not None:  # an arm's base standing on the floor
-            for sk in surfaces:
-                solver_filter.addBodyNodePairToBlackList(self._welded_root, sk.getBodyNode(0))
-        self._ray_targets = {}  # object name -> the shape nodes the rays see, if not its own
-        self._ray_meshes = []  # (body node, triangles in its frame, centre, radius)
-        for spec in scene.objects:
-            sk = self._make_object(spec)
-            self._objects[spec.name] = sk
-            if spec.name in self._ray_targets:
-                for sn in self._ray_targets[spec.name]:
-                    self._sensed.addShapeFrame(sn)
-            else:
-                self._sensed.addShapeFramesOf(sk.getBodyNode(0))
-        self._isolate_finger_boxes(solver_filter)
+            for sk in self._surfaces:
+                self._filter.addBodyNodePairToBlackList(self._welded_root, sk.getBodyNode(0))
+        self._isolate_finger_boxes(self._filter)
         # The group's contents never change after load: update it once per sample
         # rather than at each of the 12 ray casts (47 instead of 59 us a sample).
         self._sensed.setAutomaticUpdate(False)
         self._ray_option = dart.collision.RaycastOption()  # closest hit only (the default)
         self._ray_result = dart.collision.RaycastResult()
-        self.reset(0)
 
     @staticmethod
     def _box_collision(bn):
@@ -421,28 +446,31 @@ class DartBackend(Backend):
         sn.createDynamicsAspect().setFrictionCoeff(friction)
         return sn
 
+    def _load_urdf_object(self, spec):
+        loader = dart.utils.DartLoader()
+        sk = loader.parseSkeleton(spec.urdf)
+        if sk is None:
+            raise ValueError("DART could not load %s" % spec.urdf)
+        sk.setName(spec.name)
+        self._world.addSkeleton(sk)
+        triangles = extent.mesh_triangles(spec.urdf)
+        if len(triangles):
+            # Bullet's ray cast (DART's only one) hits a MeshShape at the wrong place
+            # or not at all (a ray through a 10 cm box mesh "hit" 14 cm below it):
+            # the rays meet these triangles instead (proximity_distances).
+            points = triangles.reshape(-1, 3)
+            centre = 0.5 * (points.min(0) + points.max(0))
+            radius = float(np.linalg.norm(points - centre, axis=1).max())
+            self._ray_meshes.append((sk.getBodyNode(0), triangles, centre, radius))
+            self._ray_targets[spec.name] = [
+                sn for i in range(sk.getNumBodyNodes())
+                for sn in _collision_shape_nodes(sk.getBodyNode(i))
+                if not isinstance(sn.getShape(), dart.dynamics.MeshShape)]
+        return sk
+
     def _make_object(self, spec):
         if spec.shape == "urdf":
-            loader = dart.utils.DartLoader()
-            sk = loader.parseSkeleton(spec.urdf)
-            if sk is None:
-                raise ValueError("DART could not load %s" % spec.urdf)
-            sk.setName(spec.name)
-            self._world.addSkeleton(sk)
-            triangles = extent.mesh_triangles(spec.urdf)
-            if len(triangles):
-                # Bullet's ray cast (DART's only one) hits a MeshShape at the wrong place
-                # or not at all (a ray through a 10 cm box mesh "hit" 14 cm below it):
-                # the rays meet these triangles instead (proximity_distances).
-                points = triangles.reshape(-1, 3)
-                centre = 0.5 * (points.min(0) + points.max(0))
-                radius = float(np.linalg.norm(points - centre, axis=1).max())
-                self._ray_meshes.append((sk.getBodyNode(0), triangles, centre, radius))
-                self._ray_targets[spec.name] = [
-                    sn for i in range(sk.getNumBodyNodes())
-                    for sn in _collision_shape_nodes(sk.getBodyNode(i))
-                    if not isinstance(sn.getShape(), dart.dynamics.MeshShape)]
-            return sk
+            return self._load_urdf_object(spec)
         sk = dart.dynamics.Skeleton(spec.name)
         if spec.fixed:  # welded to the world where set_object_pose puts it
             _, bn = sk.createWeldJointAndBodyNodePair()
@@ -483,7 +511,7 @@ class DartBackend(Backend):
         self._world.addSkeleton(sk)
         return sk
 
-    def reset(self, seed=0):
+    def _home_bodies(self):
         g = self._gripper
         q0 = np.zeros(g.getNumDofs())
         if self._arm is None:
@@ -497,11 +525,9 @@ class DartBackend(Backend):
         g.setVelocities(np.zeros(g.getNumDofs()))
         g.resetCommands()
         g.clearExternalForces()
-        for name, (xyz, quat) in zip(self._objects, self.scene.placements(seed)):
-            self.set_object_pose(name, xyz, quat)
+
+    def _clear_engine_state(self):
         self._world.setTime(0.0)
-        self._steps = 0
-        self._torques = [0.0] * 4
         self._motor_limits = None
         self._limits_on = [True] * 4  # per finger joint: its stops where they are (else eased)
         self._all_limits_on = True
@@ -509,16 +535,9 @@ class DartBackend(Backend):
             j.setLimitEnforcement(True)
             j.setPositionLowerLimit(0, P.JOINT_LOWER)
             j.setPositionUpperLimit(0, P.JOINT_UPPER)
-        self._command_motors((0.0,) * 4, (0.0,) * 4)
-        self.set_mount_velocities((0.0,) * len(self.mount_joints), self._mount_limits)
-        self._read_state()
 
     def close(self):
         self._world = None
-
-    @property
-    def time(self):
-        return self._steps * self.timestep  # as World.getTime(), without a call into DART
 
     def step(self, n=1):
         g = self._gripper
@@ -546,11 +565,7 @@ class DartBackend(Backend):
         for _ in range(n):
             w.step(False)
         self.engine_seconds += time.perf_counter() - t
-        self._steps += n
-        self._read_state()
-        if self._objects:  # first: a thrown object is the cause when fingers blow up too
-            self.check_objects()
-        self.check_finite(self._q, self._qd)
+        self._after_step(n)
 
     def _advance_arm(self, n):
         """Moves the prescribed arm on by the period of n steps (the immobile arm's links
@@ -606,12 +621,6 @@ class DartBackend(Backend):
             self._mount_qd = tuple(qd[i] for i in self._mount_dofs)
 
     # --- gripper ------------------------------------------------------------
-    def joint_positions(self):
-        return self._q
-
-    def joint_velocities(self):
-        return self._qd
-
     def joint_efforts(self):
         # One call for every DOF's constraint impulse (four joint calls cost ~4x more).
         dt = self.timestep
@@ -698,12 +707,6 @@ class DartBackend(Backend):
         return out
 
     # --- mount --------------------------------------------------------------
-    def mount_positions(self):
-        return self._mount_q
-
-    def mount_velocities(self):
-        return self._mount_qd
-
     def set_mount_velocities(self, velocities, max_forces):
         # The mount's joints are prescribed velocities (load), an arm's as well (step):
         # their force limits are not DART's to enforce.

@@ -26,7 +26,7 @@ VARIANTS = {
     "dart-mesh": dict(engine="dart", model="mesh"),
     "bullet-raw-mesh": dict(engine="bullet", model="raw-mesh"),
     "dart-raw-mesh": dict(engine="dart", model="raw-mesh"),
-    # mounts (sake_sim.mounts.MOUNTS): the lift under an x-y gantry (the same grasp)
+    # mounts (sake_sim.model.mounts.MOUNTS): the lift under an x-y gantry (the same grasp)
     "bullet-gantry": dict(engine="bullet", mount="gantry"),
     "dart-gantry": dict(engine="dart", mount="gantry"),
 }

@@ -7,7 +7,7 @@ class Mount(abc.ABC):
     from the mount's start (joints at zero: the palm over the scene, Scene.mount_height)
     in the world frame, m."""
 
-    #: The mount's name (sake_sim.mounts.MOUNTS).
+    #: The mount's name (sake_sim.model.mounts.MOUNTS).
     name = None
 
     def __init__(self, backend):

@@ -74,7 +74,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
     ``obj``: a YCB name, a URDF path or a scene file (the trial grasps its first
     object). ``palm_clearance`` is the grasp height: the gap between the palm and the
     object's top when the fingers close, m. ``mount`` carries the gripper
-    (sake_sim.mounts.MOUNTS). ``engine_options`` go to backends.create (e.g.
+    (sake_sim.model.mounts.MOUNTS). ``engine_options`` go to backends.create (e.g.
     ``model``, the gripper model).
     """
     b = backends.create(engine, timestep=timestep, mount=mount, **engine_options)
