@@ -4,7 +4,7 @@
 For each engine, on the soup-can grasp scene at the same 1 ms physics step,
 while the gripper holds the lifted can:
   * engine, 1 ms calls   - the engine's own step call, one per physics step
-                           (pybullet.stepSimulation / dartpy World.step), commands held;
+                           (pybullet.stepSimulation / dartpy World.step / mujoco.mj_step), commands held;
   * engine, 10 ms calls  - the same steps as the stack makes them: one
                            stepSimulation with 10 substeps / ten World.step calls
                            (on an arm that moves, Bullet's stack makes ten 1 ms
@@ -35,6 +35,7 @@ import statistics
 import time
 
 import dartpy
+import mujoco
 import pybullet
 
 from sake_sim import backends
@@ -63,6 +64,9 @@ def engine_call(b, substeps):
         b.step(substeps)  # sets the engine's substeps (and scales the held motor forces)
         cid = b.client._client
         return lambda: pybullet.stepSimulation(physicsClientId=cid)
+    if b.name == "mujoco":
+        m, d = b._m, b._d
+        return lambda: mujoco.mj_step(m, d, substeps)
     w = b._world
     if substeps == 1:
         return lambda: w.step(False)
@@ -76,9 +80,10 @@ def engine_call(b, substeps):
 @contextlib.contextmanager
 def engine_seconds():
     """Times every call of the engines' own step (pybullet.stepSimulation, dartpy's
-    World.step) while it is open; yields a one-element list holding the seconds."""
+    World.step, mujoco.mj_step) while it is open; yields a one-element list holding the seconds."""
     spent = [0.0]
     bullet_step, dart_step = pybullet.stepSimulation, dartpy.simulation.World.step
+    mujoco_step = mujoco.mj_step
 
     def timed(fn):
         def call(*args, **kwargs):
@@ -91,10 +96,12 @@ def engine_seconds():
 
     pybullet.stepSimulation = timed(bullet_step)
     dartpy.simulation.World.step = timed(dart_step)
+    mujoco.mj_step = timed(mujoco_step)
     try:
         yield spent
     finally:
         pybullet.stepSimulation, dartpy.simulation.World.step = bullet_step, dart_step
+        mujoco.mj_step = mujoco_step
 
 
 def episode(engine, seed, model, mount):

@@ -7,7 +7,7 @@ holding torque) and prints a Markdown table: each figure beside the real
 gripper's (HW: SAKE's product table, the servo's data sheet) and SAKE's MuJoCo
 model's where HW gives one, with its target; writes the same rows to a CSV.
 
-    python bench/fidelity.py [--csv docs/fidelity.csv] [--engines bullet dart]
+    python bench/fidelity.py [--csv docs/fidelity.csv] [--engines bullet dart mujoco]
 """
 import argparse
 import csv
@@ -132,7 +132,7 @@ def main(argv=None):
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)
     with open(args.csv, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["key", "figure", "real", "mujoco", "target"] + args.engines)
+        w.writerow(["key", "figure", "real", "sake_mujoco", "target"] + args.engines)
         w.writerows(rows)
     print("\n(%.0f s; written to %s)" % (time.perf_counter() - t0, os.path.relpath(args.csv)))
     return 0

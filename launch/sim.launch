@@ -2,12 +2,12 @@
   <!-- A simulated EZGripper speaking the real driver's ROS interface.
        Defaults: headless Bullet, interface A (ezgripper_driver), one gripper "main"
        over the YCB tomato soup can, paced at real time. -->
-  <arg name="engine" default="bullet" doc="physics engine: bullet or dart"/>
+  <arg name="engine" default="bullet" doc="physics engine: bullet, dart or mujoco"/>
   <arg name="object" default="soup_can" doc="soup_can, coffee_can, cracker_box, sugar_box, mustard_bottle, tennis_ball, baseball, foam_brick, wood_block, empty, or a .urdf path"/>
   <arg name="scene" default="" doc="a scene file (YAML: objects with positions and yaws; an absolute path); replaces object"/>
   <arg name="model" default="boxes" doc="gripper model: boxes (one box per link), mesh (SAKE's meshes, convex collision pieces), or raw-mesh (non-convex collision)"/>
   <arg name="mount" default="lift" doc="what carries the gripper: lift (a vertical axis), gantry (the lift under x and y axes) or iiwa (a KUKA LBR iiwa 14 R820)"/>
-  <arg name="gui" default="false" doc="open pybullet's window (bullet only)"/>
+  <arg name="gui" default="false" doc="open the engine's own window: pybullet's or MuJoCo's viewer (not dart)"/>
   <arg name="interface" default="driver" doc="driver (interface A, ezgripper_driver, percent) or noetic (interface B, radians)"/>
   <arg name="real_time_factor" default="1.0" doc="pacing; 0 runs as fast as possible"/>
   <arg name="calibrate_on_start" default="true" doc="calibrate and open before advertising, as the real driver"/>

@@ -358,10 +358,14 @@ def test_fingertips_pressed_together_past_the_vertical_stay_level(engine, speed,
     sequential impulses (bullet.py, _SELF_CONTACT_GAP; its MLCP let them slide apart
     whatever their friction), whose friction still creeps here after a 3 rad/s approach
     (0.06 rad/s, 0.24 rad in 3 s: more iterations and a smaller residual only slow it),
-    a known limit this test records."""
-    if engine == "bullet" and speed > 2.0:
-        request.applymarker(pytest.mark.xfail(
-            strict=True, reason="Bullet: sequential impulses' friction creeps (README)"))
+    a known limit this test records. On MuJoCo the fingertips chatter on each other after
+    a 3 rad/s approach (contacts made and lost) and one finger pushes the other open to
+    its stop (0.38 rad apart), whatever the contacts' stiffness, impratio (1-100),
+    noslip iterations or torsional friction; at 1 rad/s they stay level (0.0006 rad)."""
+    if engine in ("bullet", "mujoco") and speed > 2.0:
+        request.applymarker(pytest.mark.xfail(strict=True, reason={
+            "bullet": "Bullet: sequential impulses' friction creeps (README)",
+            "mujoco": "MuJoCo: fingertips chatter on each other after a fast approach"}[engine]))
     b, _ = make(engine)
     for _ in range(300):
         b.set_joint_motors((speed, 0.0, speed, 0.0), (2.0, 0.5, 2.0, 0.5))

@@ -170,17 +170,17 @@ def test_malformed_actions_and_steps_past_the_end_are_clear_errors():
 
 
 @pytest.mark.slow
-def test_async_vector_env_runs_both_engines_as_the_single_envs_do():
+def test_async_vector_env_runs_every_engine_as_the_single_envs_do():
     fns = [functools.partial(make, e) for e in backends.ENGINES]
     vec = gym.vector.AsyncVectorEnv(fns, context="spawn")
     try:
         singles = [make(e) for e in backends.ENGINES]
         actions = random_actions(singles[0], 8, seed=3)
         expect = [rollout(s, 11, actions) for s in singles]
-        obs, _ = vec.reset(seed=[11, 11])
+        obs, _ = vec.reset(seed=[11] * len(fns))
         got = [obs]
         for a in actions:
-            obs, r, term, trunc, _ = vec.step(np.stack([a, a]))
+            obs, r, term, trunc, _ = vec.step(np.stack([a] * len(fns)))
             got.append((obs, r))
         for k in range(len(singles)):
             for key in obs:

@@ -121,7 +121,9 @@ def test_backend_contact_normals_point_from_the_object_to_the_gripper(engine):
         for ct in contacts:
             to_axis = centre - np.array(ct.point)
             to_axis[2] = 0.0
-            assert np.dot(-np.array(ct.normal), to_axis / np.linalg.norm(to_axis)) > 0.7
+            # a base link on the can's rim pushes halfway between the side and the top
+            # (0.68-0.71 of it towards the axis on the engines); a reversed normal: < 0
+            assert np.dot(-np.array(ct.normal), to_axis / np.linalg.norm(to_axis)) > 0.6
         assert G.backend_epsilon(b, "soup_can", G.object_size(YCB["soup_can"].extent)) > 0.05
     finally:
         b.close()

@@ -1,6 +1,5 @@
 """The tests' tiers: ``make test-unit`` runs test/unit alone, sealed from the engines and
 ROS, and passes (test/conftest.py)."""
-import os
 import subprocess
 import sys
 

@@ -2,11 +2,11 @@
 
 Engines are imported lazily so that using one never needs the other installed.
 """
-ENGINES = ("bullet", "dart")
+ENGINES = ("bullet", "dart", "mujoco")
 
 
 def create(engine, gui=False, timestep=None, **options):
-    """Returns an unloaded Backend for ``engine`` ('bullet' or 'dart')."""
+    """Returns an unloaded Backend for ``engine`` (one of ENGINES)."""
     kwargs = dict(options)
     if timestep is not None:
         kwargs["timestep"] = timestep
@@ -18,4 +18,7 @@ def create(engine, gui=False, timestep=None, **options):
         if gui:
             raise ValueError("the dart backend has no GUI; use engine 'bullet' for gui:=true")
         return DartBackend(**kwargs)
+    if engine == "mujoco":
+        from sake_sim.backends.mujoco import MujocoBackend
+        return MujocoBackend(gui=gui, **kwargs)
     raise ValueError("unknown engine %r; choose one of: %s" % (engine, ", ".join(ENGINES)))

@@ -173,6 +173,9 @@ TIP_PULLEY_RADIUS = 0.00463
 CALIBRATED_ZERO = {
     ("bullet", "boxes"): 2.809, ("bullet", "mesh"): 2.866, ("bullet", "raw-mesh"): 2.868,
     ("dart", "boxes"): 2.810, ("dart", "mesh"): 2.809, ("dart", "raw-mesh"): 2.809,
+    # MuJoCo's mesh fingers end interlocked (finger 1's tip behind finger 2's base link,
+    # the bases at 1.64 and 1.26 rad), where Bullet's come back to 1.04 rad each
+    ("mujoco", "boxes"): 2.815, ("mujoco", "mesh"): 3.312, ("mujoco", "raw-mesh"): 3.317,
 }
 #: A calibration finds its table zero within this, rad of closure (~1 % of the stroke).
 #: CHOSEN: the engines settle the pressed fingertips to a few mrad.
