@@ -5,6 +5,7 @@
   <arg name="engine" default="bullet" doc="physics engine: bullet, dart or mujoco"/>
   <arg name="object" default="soup_can" doc="soup_can, coffee_can, cracker_box, sugar_box, mustard_bottle, tennis_ball, baseball, foam_brick, wood_block, empty, or a .urdf path"/>
   <arg name="scene" default="" doc="a scene file (YAML: objects with positions and yaws; an absolute path); replaces object"/>
+  <arg name="target" default="" doc="the object to grasp, by name: the palm starts over it (default: the scene file's target, else its first object)"/>
   <arg name="model" default="boxes" doc="gripper model: boxes (one box per link), mesh (SAKE's meshes, convex collision pieces), or raw-mesh (non-convex collision)"/>
   <arg name="mount" default="lift" doc="what carries the gripper: lift (a vertical axis), gantry (the lift under x and y axes) or iiwa (a KUKA LBR iiwa 14 R820)"/>
   <arg name="gui" default="false" doc="open the engine's own window: pybullet's or MuJoCo's viewer (not dart)"/>
@@ -35,6 +36,7 @@
     <param name="engine" value="$(arg engine)"/>
     <param name="object" value="$(arg object)"/>
     <param name="scene" value="$(arg scene)"/>
+    <param name="target" value="$(arg target)"/>
     <param name="model" value="$(arg model)"/>
     <param name="mount" value="$(arg mount)"/>
     <param name="gui" value="$(arg gui)"/>
@@ -58,6 +60,7 @@
     <param name="engine" value="$(arg engine)"/>
     <param name="object" value="$(arg object)"/>
     <param name="scene" value="$(arg scene)"/>
+    <param name="target" value="$(arg target)"/>
     <param name="model" value="$(arg model)"/>
     <param name="mount" value="$(arg mount)"/>
     <param name="gui" value="$(arg gui)"/>

@@ -74,7 +74,11 @@ def test_a_scene_file_places_several_objects_with_their_yaws():
     scene = load_scene(SCENE)
     assert [o.name for o in scene.objects] == ["pipe_90mm", "can"]
     assert scene.palm_clearance == 0.01
-    assert scene.mount_height == pytest.approx(0.101 + 0.01 + PALM_DEPTH)  # the can is taller
+    # the palm starts over the first object, the pipe; the taller can stands beside it,
+    # not under the palm, so the pipe's top sets the height
+    assert scene.target == "pipe_90mm" and scene.start == (0.0, 0.0)
+    assert scene.mount_height == pytest.approx(scene.objects[0].height + 0.01 + PALM_DEPTH)
+    assert scene.objects[0].height < 0.1
     (pipe_xyz, pipe_q), (can_xyz, can_q) = scene.placements(0)
     assert pipe_xyz == pytest.approx((0.0, 0.0, 0.0))
     assert can_xyz == pytest.approx((0.15, 0.05, 0.0505))
@@ -228,3 +232,69 @@ def test_a_urdf_link_with_collision_but_no_inertial_is_refused(tmp_path):
                     '<box size="0.05 0.05 0.05"/></geometry></collision></link></robot>')
     with pytest.raises(ObjectFileError, match="'body'.*no <inertial>"):
         check_urdf(str(path))
+
+
+# --- the grasp's own object: where the palm starts ------------------------------------
+CAN_AND_TALL_BOX = """
+objects:
+  - {object: soup_can, position: [0.0, 0.0]}
+  - {object: cracker_box, position: [0.3, 0.0]}
+"""
+
+
+def test_a_taller_object_elsewhere_leaves_the_palm_just_above_its_target(tmp_path):
+    scene = load_scene(_scene_file(tmp_path, CAN_AND_TALL_BOX))
+    can, box = scene.objects
+    assert box.height > can.height + 0.1
+    assert scene.target == "soup_can" and scene.start == (0.0, 0.0)
+    assert scene.mount_height == pytest.approx(can.height + P.PALM_CLEARANCE + PALM_DEPTH)
+
+
+def test_the_can_is_grasped_with_a_taller_box_30_cm_away(tmp_path):
+    """Before the palm started over its own object, it started 5 mm above the box's top,
+    11 cm above the can, and lifted nothing without a word."""
+    from sake_sim.orchestration.trial import run_trial
+    m, _ = run_trial(_scene_file(tmp_path, CAN_AND_TALL_BOX), "bullet", seed=0)
+    assert m["held"] and m["lifted_mm"] > 80.0
+
+
+def test_a_taller_neighbour_under_the_palms_footprint_raises_the_start(tmp_path):
+    """A wood block whose footprint reaches under the palm (not touching the can): the
+    palm comes down no lower than the clearance above the block's top."""
+    scene = load_scene(_scene_file(tmp_path, """
+objects:
+  - {object: soup_can, position: [0.0, 0.0]}
+  - {object: wood_block, position: [-0.09, 0.0]}
+"""))
+    block = scene.objects[1]
+    assert scene.mount_height == pytest.approx(block.height + P.PALM_CLEARANCE + PALM_DEPTH)
+
+
+def test_a_target_by_name_puts_the_palm_over_it(tmp_path):
+    text = CAN_AND_TALL_BOX + "target: cracker_box\n"
+    scene = load_scene(_scene_file(tmp_path, text))
+    assert scene.target == "cracker_box" and scene.start == (0.3, 0.0)
+    assert scene.mount_height == pytest.approx(
+        scene.objects[1].height + P.PALM_CLEARANCE + PALM_DEPTH)
+    b = backends.create("bullet")
+    b.load(scene)
+    x, y, _ = b.link_pose(names.PALM_LINK)[0]
+    assert (x, y) == pytest.approx((0.3, 0.0), abs=1e-6)
+    b.close()
+    # the caller's target wins over the file's; an unknown one is named with the choices
+    assert scene_for(_scene_file(tmp_path, text), target="soup_can").start == (0.0, 0.0)
+    with pytest.raises(ValueError, match="target 'mug' is not one of its objects"):
+        load_scene(_scene_file(tmp_path, CAN_AND_TALL_BOX + "target: mug\n"))
+
+
+def test_a_target_the_arm_cannot_reach_is_an_error_before_anything_runs(tmp_path):
+    scene = load_scene(_scene_file(tmp_path, """
+target: far
+objects:
+  - {object: soup_can, position: [0.0, 0.0]}
+  - {object: soup_can, name: far, position: [1.5, 0.0]}
+"""))
+    b = backends.create("bullet", mount="iiwa")
+    with pytest.raises(ValueError, match="the iiwa cannot reach the palm's start over far"):
+        b.load(scene)
+    b.close()

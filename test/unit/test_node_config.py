@@ -109,3 +109,8 @@ def test_malformed_goals_are_refused_with_the_reason(interface, position, effort
     cmd = types.SimpleNamespace(position=position, max_effort=effort)
     with pytest.raises(C.BadCommand, match="finite"):
         UNITS[interface].goal(cmd)
+
+
+def test_the_target_is_passed_by_name_and_empty_means_the_scenes_own():
+    assert config().target == ""
+    assert config(scene="s.yaml", target="can").target == "can"

@@ -134,6 +134,10 @@ class MujocoBackend(Backend):
         s.option.impratio = IMPRATIO
         s.option.iterations = ITERATIONS
         s.option.tolerance = TOLERANCE
+        # Dense: MuJoCo's sparse Jacobians (its choice from 60 DOFs, a soup can and eight
+        # resting objects here) threw the grasped can off at 100+ m/s within a second of
+        # the close, every time, with or without resting objects when forced; dense never.
+        s.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
         self._spec = s
         self._surface_geoms = []
 
@@ -328,7 +332,9 @@ class MujocoBackend(Backend):
             self._place_arm(palm)
             d.qpos[self._palm_qpos:self._palm_qpos + 3] = palm[0]
             d.qpos[self._palm_qpos + 3:self._palm_qpos + 7] = _quat_wxyz(palm[1])
-        mujoco.mj_forward(m, d)
+        # kinematics only: the objects are not placed yet (at the origin, all of them:
+        # a collision pass now found 3,763 contacts among 64 objects)
+        mujoco.mj_kinematics(m, d)
         self._warnings = self._bad_accelerations()
 
     def _clear_engine_state(self):

@@ -113,7 +113,7 @@ def filmstrip(rec, obj, path, label):
     from sake_sim.scenes.named import scene_for
 
     scene = scene_for(obj, palm_clearance=rec.palm_clearance)
-    name = scene.objects[0].name if scene.objects else None
+    name = scene.target
     renderer = PoseRenderer(scene, model=rec.model, mount=rec.mount)
     tiles = []
     for stage, frac in FRAMES:

@@ -100,8 +100,9 @@ class EZGripperGraspEnv(gym.Env):
                                 palm_clearance=start_clearance, yaw_noise=yaw_noise)
         if not self._scene.objects:
             raise ValueError("the grasp environment needs an object, got %r" % (obj,))
-        self._name = self._scene.objects[0].name
-        self._size = grasp_quality.object_size(self._scene.objects[0].extent)
+        self._name = self._scene.target
+        target = next(o for o in self._scene.objects if o.name == self._name)
+        self._size = grasp_quality.object_size(target.extent)
         self.backend = None
         self.controller = None
         self.action_space = _box([0.0, 0.0, -PALM_REACH, -PALM_REACH, PALM_Z_RANGE[0]],

@@ -28,9 +28,10 @@ def create(backend):
 
 def placement(name, scene, urdf_path):
     """Where a mount's root stands in the world (x, y, z), m, and its joints' positions
-    at the start (the palm over the scene's origin, its face the scene's palm clearance
-    above the tallest object): the Backend places and resets the model with them."""
+    at the start (the palm over the scene's start, its target, its face the scene's palm
+    clearance above the tallest top under it): the Backend places and resets the model
+    with them."""
     if check_mount(name) == "iiwa":
         from sake_sim.mounts import iiwa
         return BASE_POSITION, iiwa.home(scene, urdf_path)
-    return (0.0, 0.0, scene.mount_height), (0.0,) * len(AXES[name])
+    return scene.start + (scene.mount_height,), (0.0,) * len(AXES[name])

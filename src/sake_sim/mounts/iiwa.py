@@ -44,12 +44,14 @@ def kinematics_of(urdf_path):
 
 
 def home(scene, urdf_path):
-    """The joint angles with the palm over the scene's origin at its mount height."""
+    """The joint angles with the palm over the scene's start (its target) at its mount
+    height; a start out of the arm's reach is a ValueError before anything runs."""
     kin = kinematics_of(urdf_path)
-    target = tuple(p - b for p, b in zip((0.0, 0.0, scene.mount_height), BASE_POSITION))
-    q = kin.inverse(target, PALM_ROTATION, HOME_SEED)
+    palm = tuple(scene.start) + (scene.mount_height,)
+    q = kin.inverse(tuple(p - b for p, b in zip(palm, BASE_POSITION)), PALM_ROTATION, HOME_SEED)
     if q is None:
-        raise ValueError("the iiwa cannot reach the palm's start %s" % (target,))
+        raise ValueError("the iiwa cannot reach the palm's start over %s at %s m (its base "
+                         "stands at %s)" % (scene.target or "the scene", palm, BASE_POSITION))
     return q
 
 

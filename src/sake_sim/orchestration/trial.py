@@ -68,18 +68,19 @@ class Recorder:
 def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
               servo_form="standard", timestep=None, position_noise=0.01, effort=100.0,
               palm_clearance=P.PALM_CLEARANCE, record=False, yaw_noise=YAW_NOISE,
-              mount=DEFAULT_MOUNT, **engine_options):
+              mount=DEFAULT_MOUNT, target=None, **engine_options):
     """Runs one trial; returns (metrics dict, Recorder or None).
 
-    ``obj``: a YCB name, a URDF path or a scene file (the trial grasps its first
-    object). ``palm_clearance`` is the grasp height: the gap between the palm and the
+    ``obj``: a YCB name, a URDF path or a scene file; the trial grasps ``target`` (an
+    object's name: the scene file's target, else its first object) and the palm starts
+    over it (Scene.start). ``palm_clearance`` is the grasp height: the gap between the palm and the
     object's top when the fingers close, m. ``mount`` carries the gripper
     (sake_sim.model.mounts.MOUNTS). ``engine_options`` go to backends.create (e.g.
     ``model``, the gripper model).
     """
     b = backends.create(engine, timestep=timestep, mount=mount, **engine_options)
     b.load(scene_for(obj, position_noise=position_noise, palm_clearance=palm_clearance,
-                     yaw_noise=yaw_noise))
+                     yaw_noise=yaw_noise, target=target))
     b.reset(seed)
     c = GripperController(b, servo_form=servo_form, actuation=actuation)
     rec = Recorder(palm_clearance, b.model, b.mount) if record else None
@@ -88,8 +89,7 @@ def run_trial(obj="soup_can", engine="bullet", seed=0, actuation="algorithm1",
          "timestep": b.timestep, "control_period": c.period, "palm_clearance": palm_clearance,
          "mount": mount}
     m.update({k: v for k, v in engine_options.items()})
-    objs = [o.name for o in b.scene.objects]
-    name = objs[0] if objs else None
+    name = b.scene.target
     steps = [0]  # control periods
     record_every = ticks(RECORD_PERIOD, c.period)
     contact_every = ticks(CONTACT_PERIOD, c.period)

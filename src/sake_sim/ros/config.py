@@ -40,6 +40,9 @@ class NodeConfig:
     engine: str = backends.ENGINES[0]
     #: A YCB object, a URDF path or a scene file (scenes.named.scene_for).
     scene: str = "soup_can"
+    #: The object to grasp, by name: the palm starts over it (the scene file's target,
+    #: else its first object, when empty).
+    target: str = ""
     model: str = geometry.DEFAULT_MODEL
     mount: str = mounts.DEFAULT_MOUNT
     gui: bool = False
@@ -74,6 +77,7 @@ class NodeConfig:
             interface=interface, grippers=layout,
             engine=get("~engine", cls.engine),
             scene=get("~scene", "") or get("~object", cls.scene),  # a scene file wins
+            target=str(get("~target", "")),
             model=get("~model", cls.model), mount=get("~mount", cls.mount),
             gui=bool(get("~gui", False)),
             real_time_factor=_number("~real_time_factor", get("~real_time_factor", 1.0)),

@@ -105,7 +105,8 @@ class SimNode:
         self.engine = config.engine
         self.rate = config.real_time_factor
         self.sim = Simulation(config.servo_ids, engine=config.engine,
-                              scene=named.scene_for(config.scene), gui=config.gui,
+                              scene=named.scene_for(config.scene, target=config.target or None),
+                              gui=config.gui,
                               interface=config.interface,
                               calibration_duration=config.calibration_duration,
                               model=config.model, mount=config.mount)

@@ -91,7 +91,8 @@ class Scene:
     """
 
     def __init__(self, objects=(), position_noise=0.0, mount_height=None,
-                 palm_clearance=P.PALM_CLEARANCE, poses=None, yaw_noise=0.0, table=None):
+                 palm_clearance=P.PALM_CLEARANCE, poses=None, yaw_noise=0.0, table=None,
+                 target=None):
         self.objects = list(objects)
         #: A fixed table, or None: objects whose nominal centre is over its top stand on it.
         self.table = table
@@ -102,14 +103,38 @@ class Scene:
         if len(self.poses) != len(self.objects):
             raise ValueError("one pose per object: %d poses for %d objects"
                              % (len(self.poses), len(self.objects)))
-        # With nothing to grasp, hang high enough that the closed fingers clear the floor.
-        tallest = max([self.surface_under(x, y) + o.height
-                       for o, (x, y, _) in zip(self.objects, self.poses)]
-                      or [self.surface_under(0.0, 0.0) + FINGER_REACH])
+        #: The object the gripper is to grasp (its name; the first object by default,
+        #: None in an empty scene) and where the palm starts over the floor (x, y), m:
+        #: over the target's nominal place.
+        self.target = self._target(target)
+        self.start = (next(p[:2] for o, p in zip(self.objects, self.poses)
+                           if o.name == self.target) if self.target else (0.0, 0.0))
         self.palm_clearance = palm_clearance
-        #: World z of the lift's zero: the palm face palm_clearance above the tallest object.
+        #: World z of the lift's zero: the palm face palm_clearance above the tallest top
+        #: under the palm's footprint at the start (tallest_under_palm).
         self.mount_height = (mount_height if mount_height is not None
-                             else tallest + palm_clearance + PALM_DEPTH)
+                             else self.tallest_under_palm() + palm_clearance + PALM_DEPTH)
+
+    def _target(self, name):
+        if name is None:
+            return self.objects[0].name if self.objects else None
+        names = [o.name for o in self.objects]
+        if name not in names:
+            raise ValueError("target %r is not an object of the scene; its objects: %s"
+                             % (name, ", ".join(names) or "none"))
+        return name
+
+    def tallest_under_palm(self):
+        """The highest top among the objects whose footprint meets the palm's
+        (PALM_FOOTPRINT) over the start, m: the target's, or a taller neighbour's that
+        the palm would come down on (a mount's path to the start is clear: the lift and
+        the gantry move straight along their axes, the arm comes down from above). With
+        nothing under the palm, high enough that the closed fingers clear the surface."""
+        palm = palm_footprint(self.start)
+        tops = [self.surface_under(x, y) + o.height
+                for o, (x, y, yaw) in zip(self.objects, self.poses)
+                if o.name == self.target or validate.footprint(o, x, y, yaw).overlaps(palm)]
+        return max(tops or [self.surface_under(*self.start) + FINGER_REACH])
 
     def surface_under(self, x, y):
         """Height of what an object at (x, y) stands on: the table's top or the floor, m."""
@@ -185,4 +210,18 @@ def lowest_lift(scene):
     """Lift height (m, negative: down) at which the palm's face reaches the surface under
     the palm's start (the floor, or the table's top): the scene's mount height is the world
     z of the lift's zero, the face is PALM_DEPTH below it."""
-    return PALM_DEPTH - scene.mount_height + scene.surface_under(0.0, 0.0)
+    return PALM_DEPTH - scene.mount_height + scene.surface_under(*scene.start)
+
+
+#: What the palm covers over the floor at its start, about the point its fingers close
+#: on, ((x0, x1), (y0, y1)) m in the world: the palm's extent across its approach (the
+#: mounts hold its x down and its y, the fingers' axis, along world y, so world x is the
+#: palm's z; the open fingers hang inside it).
+PALM_FOOTPRINT = (tuple(P.PALM_EXTENT[2]), tuple(P.PALM_EXTENT[1]))
+
+
+def palm_footprint(start):
+    (x0, x1), (y0, y1) = PALM_FOOTPRINT
+    x, y = start
+    return validate.Footprint((x + 0.5 * (x0 + x1), y + 0.5 * (y0 + y1)), corners=[
+        (x + x0, y + y0), (x + x1, y + y0), (x + x1, y + y1), (x + x0, y + y1)])

@@ -11,7 +11,7 @@ from sake_sim.model.names import WORLD_FRAME
 from sake_sim.scenes import validate
 from sake_sim.scenes.objects import Scene, Table, check_clearance, object_spec
 
-_SCENE_KEYS = {"objects", "palm_clearance", "table"}
+_SCENE_KEYS = {"objects", "palm_clearance", "table", "target"}
 _TABLE_KEYS = {"size", "position"}
 _OBJECT_KEYS = {"object", "name", "position", "yaw"}
 #: Names an object cannot have: the world's tf frame and the node's markers' topic (an
@@ -19,12 +19,14 @@ _OBJECT_KEYS = {"object", "name", "position", "yaw"}
 RESERVED_NAMES = {WORLD_FRAME, "markers"}
 
 
-def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
+def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0, target=None):
     """A Scene from a YAML file; every mistake is a ValueError naming it.
 
     Format (lengths in m, angles in rad; URDF paths relative to the file)::
 
         palm_clearance: 0.005          # optional, else the caller's / params' default
+        target: can                    # optional: the object to grasp (else the first);
+                                       #   the palm starts over it (the caller's wins)
         table:                         # optional: a fixed box on the floor; objects
           size: [0.4, 0.6, 0.2]        #   whose position is over it stand on its top
           position: [0.05, 0.0]        #   x y of its centre (optional)
@@ -104,8 +106,12 @@ def load_scene(path, position_noise=0.0, palm_clearance=None, yaw_noise=0.0):
                  "give the object a 'name'" % (where, name, ", ".join(sorted(RESERVED_NAMES))))
         specs.append(spec.renamed(name))
         poses.append((float(pos[0]), float(pos[1]), float(yaw)))
+    target = target if target is not None else doc.get("target")
+    if target is not None and target not in [s.name for s in specs]:
+        fail("target %r is not one of its objects (%s)" % (
+            target, ", ".join(s.name for s in specs) or "none"))
     scene = Scene(specs, position_noise, palm_clearance=float(clearance), poses=poses,
-                  yaw_noise=yaw_noise, table=table)
+                  yaw_noise=yaw_noise, table=table, target=target)
     try:
         validate.check_scene(scene)  # where the objects stand: world, table, overlaps
     except validate.ObjectFileError as e:
