@@ -458,3 +458,29 @@ def test_the_lifts_velocity_motor_moves_the_palm_up(engine):
     b.set_mount_velocities((0.0,), (P.LIFT_FORCE,))
     b.step(100)
     assert b.mount_positions()[0] == pytest.approx(0.05, abs=0.002)  # held there
+
+
+def test_an_object_at_rest_sleeps_and_wakes_when_the_fingers_touch_it(engine):
+    """Left at rest 3 s (Bullet deactivates after 2 s still; MuJoCo says so: asleep),
+    the soup can is still grasped and lifted: a touch wakes it. DART has no sleep."""
+    b, c = make(engine, "soup_can")
+    c.run(3.0)
+    if engine == "mujoco":  # (pybullet has no call that tells)
+        assert b.asleep("soup_can")
+    command(c, 0.0, 100.0, 2.0)
+    c.lift_to(0.1)
+    c.run(2.0)
+    assert not b.asleep("soup_can")
+    assert b.object_pose("soup_can")[0][2] > 0.12  # lifted with the palm
+    b.close()
+
+
+def test_resting_objects_do_not_change_the_grasp(engine, tmp_path):
+    """The same trial with 16 objects resting 30-90 cm away: the same outcome."""
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "bench"))
+    from bench_scene_size import scene_file
+    alone = run_trial(scene_file(0, str(tmp_path)), engine, seed=0)[0]
+    crowd = run_trial(scene_file(16, str(tmp_path)), engine, seed=0)[0]
+    assert alone["held"] and crowd["held"]
+    assert abs(crowd["slip_mm"] - alone["slip_mm"]) < 1.0

@@ -304,6 +304,12 @@ class Backend(abc.ABC):
         norms are checked)."""
         return (self.object_pose(name)[0],) + tuple(self.object_velocity(name))
 
+    def asleep(self, name):
+        """Whether the engine has put an object at rest to sleep (it wakes when touched):
+        a sleeping object does not move, so the checks after a step skip it. DART has no
+        sleep: False."""
+        return False
+
     @abc.abstractmethod
     def object_velocity(self, name):
         """World linear (m/s) and angular (rad/s) velocity of an object, two 3-tuples."""
@@ -331,6 +337,8 @@ class Backend(abc.ABC):
         bound, v_max, w_max = P.OBJECT_WORLD_BOUND, P.OBJECT_DIVERGENCE_SPEED, \
             P.OBJECT_DIVERGENCE_SPIN
         for spec in self.scene.objects:
+            if self.asleep(spec.name):
+                continue
             (x, y, z), v, w = self._object_motion(spec.name)
             total = x + y + z + sum(v) + sum(w)
             if not (-_HUGE < total < _HUGE and abs(x) < bound and abs(y) < bound

@@ -359,9 +359,12 @@ class BulletBackend(Backend):
         # them the can's push, creep, pinch and hold jitter came out bit for bit equal;
         # with the cone off it solves them, test_object_validation.)
         rows = self.solver == "si"
+        # An object at rest sleeps (Bullet's deactivation: still 2 s below its thresholds)
+        # and wakes when anything touches it: resting objects cost the solver nothing.
         p.changeDynamics(body, -1, lateralFriction=P.OBJECT_FRICTION,
                          rollingFriction=P.OBJECT_ROLLING_FRICTION if rows else 0.0,
-                         spinningFriction=P.OBJECT_SPINNING_FRICTION if rows else 0.0)
+                         spinningFriction=P.OBJECT_SPINNING_FRICTION if rows else 0.0,
+                         activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING)
         info = p.getDynamicsInfo(body, -1)
         if info[0] > 0.0:
             # The exact MLCP solver has no rolling friction rows (above; a rolling can lost a

@@ -76,6 +76,7 @@ CONTACT_SOLREF = (3.0 * P.PHYSICS_TIMESTEP, 1.0)
 CONTACT_SOLIMP = (0.99, 0.999, 0.001, 0.5, 2.0)
 #: Geom groups: what the rays see (objects, floor, table), the gripper, an arm's links.
 SEEN, GRIPPER_GROUP, ARM_GROUP = 0, 3, 4
+SLEEP = True
 #: The mocap body an arm's flange is (_hold_on_flange).
 FLANGE = "flange"
 #: Collision bits: the gripper touches everything but the arm; the arm's links touch the
@@ -97,6 +98,18 @@ def _half_sizes(spec):
     if spec.shape == "cylinder":
         return [0.5 * spec.size[0], 0.5 * spec.size[1], 0.0]
     return [0.5 * spec.size[0], 0.0, 0.0]
+
+
+def _tree_roots(spec):
+    """The bodies that start a moving kinematic tree (the first with a joint below
+    bodies without one): where MuJoCo takes a sleep policy."""
+    def moving_below(body):
+        for child in body.bodies:
+            if child.joints:
+                yield child
+            else:
+                yield from moving_below(child)
+    return list(moving_below(spec.worldbody))
 
 
 def _quat_wxyz(q):
@@ -138,6 +151,8 @@ class MujocoBackend(Backend):
         # resting objects here) threw the grasped can off at 100+ m/s within a second of
         # the close, every time, with or without resting objects when forced; dense never.
         s.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+        if SLEEP:  # objects at rest sleep (their trees), and wake when touched
+            s.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
         self._spec = s
         self._surface_geoms = []
 
@@ -174,6 +189,8 @@ class MujocoBackend(Backend):
         for name in self.mount_joints:
             if self._arm is None:
                 self._add_motor(name, s.joint(name).type)
+        for body in _tree_roots(s):  # the gripper, its mount and the drives stay awake
+            body.sleep = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
         for link in names.GRIPPER_LINKS:
             for g in s.body(link).geoms:
                 g.group, g.contype, g.conaffinity = GRIPPER_GROUP, _GRIPPER_BITS, _GRIPPER_BITS
@@ -510,6 +527,9 @@ class MujocoBackend(Backend):
         d, i, k = self._d, self._object_qpos[name], self._object_dof[name]
         v = d.qvel[k:k + 6].tolist()  # linear (world), angular (the body's frame)
         return d.qpos[i:i + 3].tolist(), v[:3], v[3:]
+
+    def asleep(self, name):
+        return not self._d.body_awake[self._object_body[name]]
 
     def object_velocity(self, name):
         if name not in self._object_dof:
