@@ -307,6 +307,10 @@ def run(a):
                                                              logs["tracebacks"]))
     if arm is not None:
         print("  arm: moves %s, back home %s" % (dict(arm.moves), dict(arm.home_outcomes)))
+        for reason, n in arm.home_reasons.most_common(5):
+            print("  arm: a move home ended %d times with: %s" % (n, reason))
+        for text, n in arm.after.most_common(3):
+            print("  arm: ... after a move that ended with: %s (%d)" % (text, n))
     rospy.signal_shutdown("done")
     return 0 if (hung == 0 and js["nan"] == 0 and not reopen["did not open"]
                  and not logs["tracebacks"] and (arm is None or arm.all_home())) else 1
@@ -330,6 +334,7 @@ class Arm:
                                        timeout=30)
         self.joints, self.home = list(state.joint_names), list(state.actual.positions)
         self.moves, self.home_outcomes = collections.Counter(), collections.Counter()
+        self.home_reasons, self.after = collections.Counter(), collections.Counter()
 
     def _go(self, positions, seconds):
         from control_msgs.msg import FollowJointTrajectoryGoal
@@ -349,9 +354,15 @@ class Arm:
         else:
             offsets = [rng.uniform(-0.2, 0.2) for _ in self.joints]
         moved = self._go([q + d for q, d in zip(self.home, offsets)], rng.choice([0.5, 1.0]))
+        moved_text = self.client.get_goal_status_text()
         back = self._go(self.home, 2.0)
         self.moves[moved or "hung"] += 1
         self.home_outcomes[back or "hung"] += 1
+        if back not in (None, "SUCCEEDED"):  # why a move home did not run (the first line)
+            result = self.client.get_result()
+            self.home_reasons[(self.client.get_goal_status_text() or
+                               (result.error_string if result else ""))[:70]] += 1
+            self.after[moved_text[:40]] += 1
         return (moved is None) + (back is None)
 
     def all_home(self):
