@@ -66,7 +66,7 @@ class ChannelLayout:
                                             for part in r.poses[name] for v in part]
             if ep.gripper.name in self.driver_joints:
                 present[self.driver_joints[ep.gripper.name]] = (
-                    self.units.position(r.closure, ep.gripper.stroke),)
+                    self.units.position(C.tendon_closure(r.q), ep.gripper.stroke),)
             positions += list(r.q) + list(r.mount_q)
             velocities += list(r.qd) + list(r.mount_qd)
             efforts += list(r.tau) + [0.0] * len(r.mount_q)
@@ -76,12 +76,11 @@ class ChannelLayout:
 class GripperReading:
     """What one publishing period reads of a gripper, under its lock."""
 
-    __slots__ = ("q", "qd", "tau", "mount_q", "mount_qd", "closure", "distances", "poses")
+    __slots__ = ("q", "qd", "tau", "mount_q", "mount_qd", "distances", "poses")
 
     def __init__(self, gripper, objects):
         b = gripper.backend
         self.q, self.qd, self.tau = b.joint_positions(), b.joint_velocities(), b.joint_efforts()
         self.mount_q, self.mount_qd = b.mount_positions(), b.mount_velocities()
-        self.closure = C.tendon_closure(self.q)
         self.distances = gripper.controller.sensor_distances
         self.poses = {name: b.object_pose(name) for name in objects}

@@ -65,7 +65,10 @@ class GripperEndpoint:
         return self.units.result(report, self.gripper.stroke)
 
     def feedback(self):
-        """Feedback while moving, or None: the real interface A driver sends none."""
+        """Feedback while moving, or None: the real interface A driver sends none (nothing
+        is read for it then)."""
+        if not self.units.sends_feedback:
+            return None
         g = self.gripper
         return self.units.feedback(g.closure(), g.controller.mean_torque(), g.stroke)
 
